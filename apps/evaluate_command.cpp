@@ -12,6 +12,7 @@
 
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/errors.hpp"
+#include "graspga/perception/io.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/planner/pipeline.hpp"
 #include "graspga/reconstruction/object_model.hpp"
@@ -25,7 +26,7 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                                              "pipeline), then close the hand on the ground-truth mesh and check force "
                                              "closure and collisions there");
   cmd->add_option("--hands", o.hands, "hands to evaluate")->delimiter(',')->capture_default_str();
-  cmd->add_option("--configs", o.configs, "OBJECTIVE:RANKING pairs: objective q|opposition, ranking q|epsilon")
+  cmd->add_option("--configs", o.configs, "OBJECTIVE:RANKING pairs: objective q|opposition|closure, ranking q|epsilon")
       ->delimiter(',')->capture_default_str();
   cmd->add_option("--objects", o.objects, "glass, saucer, toothpaste, bottle (generated) and mustard, gelatin (YCB meshes)")
       ->delimiter(',')->capture_default_str();
@@ -40,10 +41,20 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
   cmd->add_option("--space", o.space, "search space: paper (Table I) or auto (scaled to the object)")->capture_default_str();
   cmd->add_option("--candidates", o.candidates, "with epsilon ranking: distinct candidates closed and scored per plan")
       ->capture_default_str();
+  cmd->add_option("--closure-weight", o.closure_weight_mm, "objective closure: mm of Q one unit of potential epsilon is worth")
+      ->capture_default_str();
+  cmd->add_option("--standoff", o.standoff_mm, "pregrasp standoff: the hand starts this far back along its approach "
+                                               "direction and executes the grasp (guarded approach, then closing), mm; 0 = "
+                                               "close where the search left it")->capture_default_str();
+  cmd->add_option("--restarts", o.restarts, "independent optimiser runs sharing the budget; their candidates are pooled")
+      ->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--clearance", o.clearance_mm, "distance the hand keeps from the object model and the table while "
                                                  "searching and closing, mm")->capture_default_str();
   cmd->add_option("--out", o.out, "output folder: results.csv and summary.md")->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "print only the summary");
+  cmd->add_flag("--pictures", o.pictures, "also write OUT/pictures/*.png per scene and configuration: the pregrasp and the "
+                                          "hand closed on the true object (orange), the true object (blue) and the model "
+                                          "(grey, left panel)");
 }
 
 namespace {
@@ -56,6 +67,66 @@ TriangleMesh object_mesh(const std::string& name, const std::string& ycb) {
     return load_obj(file);
   }
   return scenegen::make_sample_object(name);
+}
+
+/// One picture: the objects and the hand rendered with the generator's z-buffer from a fixed
+/// view of the object frame O (table z = 0).
+RgbImage render_panel(const std::vector<scenegen::SceneObject>& objects, double height_m) {
+  scenegen::SceneSpec spec;
+  spec.floor_and_wall = false;
+  spec.sensor.enabled = false;
+  spec.K.fx = spec.K.fy = 500;
+  spec.K.cx = 199.5;
+  spec.K.cy = 149.5;
+  spec.K.width = 400;
+  spec.K.height = 300;
+  spec.table_size_m = {0.5f, 0.5f};
+  spec.objects = objects;
+  const Eigen::Vector3f target(0, 0, 0.5f * static_cast<float>(height_m));
+  const Eigen::Vector3f eye = target + 0.7f * Eigen::Vector3f(-0.6f, -0.55f, 0.58f).normalized();
+  const Eigen::Vector3f z = (target - eye).normalized();
+  const Eigen::Vector3f x = z.cross(Eigen::Vector3f::UnitZ()).normalized();
+  spec.X_WC.linear().col(0) = x;
+  spec.X_WC.linear().col(1) = z.cross(x);
+  spec.X_WC.linear().col(2) = z;
+  spec.X_WC.translation() = eye;
+  const scenegen::Rendering r = scenegen::render(spec);
+  RgbImage img = r.rgb;
+  for (std::size_t i = 0; i < img.pixels.size(); ++i)
+    if (r.labels[i] == 0) img.pixels[i] = {255, 255, 255};
+  return img;
+}
+
+/// Left: the pregrasp with the model (grey) and the truth (blue); right: the hand closed on
+/// the truth. Both in the model's object frame O.
+void save_scene_picture(const std::string& path, const HandModel& hand, const PlannedGrasp& p,
+                        const GroundTruthVerdict& v, const TriangleMesh& model_O, const TriangleMesh& truth_O) {
+  auto hand_object = [&](const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs) {
+    HandState st = make_state(hand);
+    forward_kinematics(hand, X_OB, dofs, st);
+    scenegen::SceneObject h;
+    h.name = "hand";
+    h.color = {230, 150, 60};
+    h.mesh_O = hand_mesh(hand, st);
+    return h;
+  };
+  scenegen::SceneObject truth{"truth", truth_O, Eigen::Isometry3f::Identity(), {120, 170, 230}};
+  scenegen::SceneObject model{"model", model_O, Eigen::Isometry3f::Identity(), {170, 170, 170}};
+  float top = 0;
+  for (const auto& v : truth_O.vertices) top = std::max(top, v.z());
+  const RgbImage a = render_panel({model, truth, hand_object(p.start.X_OB, p.start.dofs)}, top);
+  const RgbImage b = render_panel({truth, v.closed_dofs.size() ? hand_object(v.closed_X_OB, v.closed_dofs)
+                                                              : hand_object(p.start.X_OB, p.start.dofs)}, top);
+  RgbImage out;
+  out.width = a.width + b.width;
+  out.height = a.height;
+  out.pixels.resize(static_cast<std::size_t>(out.width) * out.height);
+  for (int v = 0; v < out.height; ++v)
+    for (int u = 0; u < out.width; ++u)
+      out.pixels[static_cast<std::size_t>(v) * out.width + u] =
+          u < a.width ? a.pixels[static_cast<std::size_t>(v) * a.width + u]
+                      : b.pixels[static_cast<std::size_t>(v) * b.width + (u - a.width)];
+  save_rgb_png(path, out);
 }
 
 double median(std::vector<double> v) {
@@ -88,7 +159,9 @@ int run_evaluate(const EvaluateOptions& o) {
   fs::create_directories(o.out, ec);
   std::ofstream csv(o.out + "/results.csv");
   if (!csv) throw Error(ExitCode::kOutput, o.out + "/results.csv: cannot write");
-  csv << "hand,config,object,pose,view,planned,q_mm,model_force_closure,gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,plan_ms\n";
+  csv << "hand,config,object,pose,view,planned,q_mm,potential_epsilon,model_force_closure,model_epsilon,model_contacts,"
+         "gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts,observed_to_truth_p50_mm,model_to_truth_p90_mm,standoff_mm,standoff_clear,gt_collision,plan_ms\n";
+  if (o.pictures) fs::create_directories(o.out + "/pictures", ec);
   struct Tally {
     int scenes = 0, planned = 0, success = 0, fc = 0, free = 0;
     std::vector<double> eps, q, ms;
@@ -107,7 +180,7 @@ int run_evaluate(const EvaluateOptions& o) {
           const auto spec = scenegen::make_tabletop_scene({{obj, mesh}}, vp, scene_seed);
           const auto render = scenegen::render(spec);
           const Cloud cloud = depth_to_cloud(render.depth, spec.K);
-          const auto t0 = std::chrono::steady_clock::now();
+          const auto t_seg = std::chrono::steady_clock::now();
           Scene scene;
           ObjectModel model;
           bool segmented = true;
@@ -117,6 +190,7 @@ int run_evaluate(const EvaluateOptions& o) {
           } catch (const Error&) {
             segmented = false;
           }
+          const double segment_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_seg).count();
           // The truth in the model's object frame.
           const Eigen::Isometry3f X_OC = segmented ? model.X_CO.inverse() : Eigen::Isometry3f::Identity();
           TriangleMesh truth = spec.objects[0].mesh_O;
@@ -125,11 +199,29 @@ int run_evaluate(const EvaluateOptions& o) {
           const Eigen::Vector3f on_table_C = spec.X_WC.inverse() * Eigen::Vector3f::Zero();
           const Eigen::Vector3f up_O = X_OC.linear() * up_C, p_O = X_OC * on_table_C;
           const Eigen::Vector4d table_O(up_O.x(), up_O.y(), up_O.z(), -up_O.dot(p_O));
+          // How wrong the model is: its observed points' distance to the truth (sensor noise and
+          // frame errors) and all its points' (the completion's error too).
+          double observed_p50_mm = 0, model_p90_mm = 0;
+          if (segmented) {
+            const std::vector<Eigen::Vector3f> pts = model.points_O();
+            std::vector<Eigen::Vector3f> seen;
+            for (std::size_t i = 0; i < pts.size(); ++i)
+              if (model.observed[i]) seen.push_back(pts[i]);
+            auto quantile = [](std::vector<float> d, double f) {
+              if (d.empty()) return 0.0;
+              std::sort(d.begin(), d.end());
+              return 1000.0 * d[static_cast<std::size_t>(f * static_cast<double>(d.size() - 1))];
+            };
+            observed_p50_mm = quantile(distances_to_mesh(seen, truth), 0.5);
+            model_p90_mm = quantile(distances_to_mesh(pts, truth), 0.9);
+          }
           for (const auto& cfg : configs) {
             Tally& t = tally[{hand.name, cfg.name}];
             ++t.scenes;
             bool planned = false, model_fc = false;
-            double q = 0, ms = 0;
+            double q = 0, ms = 0, potential = -1, model_eps = 0, standoff_mm = 0;
+            bool standoff_clear = false;
+            std::size_t model_contacts = 0;
             GroundTruthVerdict v;
             if (segmented) {
               const ObjectGeometry geometry = make_object_geometry(model);
@@ -143,19 +235,40 @@ int run_evaluate(const EvaluateOptions& o) {
               req.seed = o.seed;
               req.threads = threads;
               req.objective.kind = cfg.objective;
+              req.objective.closure_weight_mm = o.closure_weight_mm;
               req.rank_by_epsilon = cfg.rank_epsilon;
               req.epsilon_candidates = static_cast<std::size_t>(std::max(1, o.candidates));
               req.top = 1;
+              req.standoff_m = 0.001 * o.standoff_mm;
+              req.restarts = o.restarts;
               req.wrench.friction = o.friction;
+              const auto t0 = std::chrono::steady_clock::now();
               const PlanOutcome plan = plan_grasps(ev, req);
-              ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+              ms = segment_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
               if (!plan.grasps.empty()) {
                 planned = true;
-                q = plan.grasps[0].pregrasp.q_mm;
-                model_fc = plan.grasps[0].quality.force_closure;
+                const PlannedGrasp& best = plan.grasps[0];
+                q = best.pregrasp.q_mm;
+                model_fc = best.quality.force_closure;
+                model_eps = best.quality.epsilon;
+                model_contacts = best.closed.contacts.size();
+                standoff_mm = 1000.0 * best.start.distance_m;
+                standoff_clear = best.start.clear;
+                EvalWorkspace ws = ev.make_workspace();
+                EvalExtras extras;
+                extras.potential = true;
+                potential = ev.evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
                 WrenchQualityParams wq;
                 wq.friction = o.friction;
-                v = judge_on_ground_truth(hand, space, plan.grasps[0].pregrasp, truth, table_O, wq);
+                v = judge_on_ground_truth(hand, space, best, truth, table_O, wq);
+                if (o.pictures) {
+                  TriangleMesh model_O = model.mesh_C;
+                  model_O.transform(X_OC);
+                  std::string name = hand.name + "_" + cfg.name + "_" + obj + "_p" + std::to_string(pose) + "_v" +
+                                     std::to_string(view) + (v.success() ? "_holds" : "_fails") + ".png";
+                  std::replace(name.begin(), name.end(), ':', '-');
+                  save_scene_picture(o.out + "/pictures/" + name, hand, best, v, model_O, truth);
+                }
               }
             }
             t.planned += planned;
@@ -168,7 +281,9 @@ int run_evaluate(const EvaluateOptions& o) {
             }
             t.ms.push_back(ms);
             csv << hand.name << ',' << cfg.name << ',' << obj << ',' << pose << ',' << view << ',' << planned << ',' << q << ','
-                << model_fc << ',' << v.pregrasp_collision_free << ',' << v.force_closure << ',' << v.epsilon << ',' << ms << '\n';
+                << potential << ',' << model_fc << ',' << model_eps << ',' << model_contacts << ',' << v.pregrasp_collision_free
+                << ',' << v.force_closure << ',' << v.epsilon << ',' << v.contacts << ',' << observed_p50_mm << ',' << model_p90_mm
+                << ',' << standoff_mm << ',' << standoff_clear << ',' << v.pregrasp_collision << ',' << ms << '\n';
             if (!o.quiet)
               std::cout << hand.name << " " << cfg.name << " " << obj << " pose " << pose << " view " << view << ": "
                         << (planned ? (v.success() ? "holds" : (v.pregrasp_collision_free ? "no closure" : "collides"))

@@ -19,8 +19,12 @@ struct EvaluateOptions {
   double clearance_mm = 1.0;
   std::string space = "paper";
   int candidates = 20;
+  double closure_weight_mm = 200.0;
+  double standoff_mm = 0;
+  int restarts = 1;
   std::string out = "out/evaluate";
   bool quiet = false;
+  bool pictures = false;
 };
 
 void add_evaluate_command(CLI::App& app, EvaluateOptions& o);

@@ -16,6 +16,7 @@ add_library(graspga_planner
   src/grasp_objective.cpp
   src/pregrasp.cpp
   src/grasp_quality.cpp
+  src/potential_quality.cpp
   src/pipeline.cpp)
 target_include_directories(graspga_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Public interface: Eigen and the project's types. URDF, YAML and FCL are private.

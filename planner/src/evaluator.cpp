@@ -34,7 +34,7 @@ ObjectGeometry make_object_geometry(const ObjectModel& m, const ObjectGeometryPa
 }
 
 Evaluator::Evaluator(const HandModel& hand, const ObjectGeometry& object, const SearchSpace& space, QualityParams params)
-    : hand_(hand), object_(object), space_(space), params_(params) {}
+    : hand_(hand), object_(object), space_(space), params_(params), potential_(params.potential_friction) {}
 
 EvalWorkspace Evaluator::make_workspace() const {
   EvalWorkspace ws;
@@ -43,14 +43,16 @@ EvalWorkspace Evaluator::make_workspace() const {
   ws.dofs = hand_.eg_origin;
   ws.delta_mm.assign(hand_.contacts.size(), 0.0);
   ws.nearest_point.assign(hand_.contacts.size(), -1);
+  ws.potential.assign(hand_.contacts.size(), PotentialContact{});
   return ws;
 }
 
-double Evaluator::contact_quality(EvalWorkspace& ws, double* imbalance) const {
+double Evaluator::contact_quality(EvalWorkspace& ws, double* imbalance, bool potential) const {
   const auto& pts = object_.closest.points();
   double sum = 0, wsum = 0;
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   const double r = std::max(object_.radius_m, 1e-3);
+  ws.potential_count = 0;
   for (std::size_t i = 0; i < hand_.contacts.size(); ++i) {
     const Eigen::Vector3f c = ws.hand.contact_p_O[i].cast<float>();
     const int k = object_.closest.nearest(c);
@@ -63,12 +65,23 @@ double Evaluator::contact_quality(EvalWorkspace& ws, double* imbalance) const {
     const double delta = 1000.0 * d + params_.alignment_weight_mm * (1.0 - cosang);
     ws.delta_mm[i] = delta;
     sum += delta;
-    if (imbalance) {
+    if (imbalance || potential) {
       const double w = std::max(0.0, cosang) * std::exp(-100.0 * d);  // exp(-d / 10 mm)
       const Eigen::Vector3d& f = ws.hand.contact_n_O[i];
-      force += w * f;
-      torque += w * (o - object_.centre_O).cross(f) / r;
-      wsum += w;
+      if (imbalance) {
+        force += w * f;
+        torque += w * (o - object_.centre_O).cross(f) / r;
+        wsum += w;
+      }
+      if (potential && w > 0.05) {
+        // The push along the contact-to-nearest-point direction: the inward surface normal at
+        // o (the nearest point of a surface lies along its normal); the hand's own normal on
+        // the surface, where that direction is undefined.
+        PotentialContact& pc = ws.potential[static_cast<std::size_t>(ws.potential_count++)];
+        pc.r = (o - object_.centre_O) / r;
+        pc.f = d > 1e-6 ? Eigen::Vector3d(p / d) : f;
+        pc.w = w;
+      }
     }
   }
   if (imbalance) *imbalance = wsum > 1e-9 ? (force.norm() + torque.norm()) / wsum : 2.0;
@@ -77,12 +90,12 @@ double Evaluator::contact_quality(EvalWorkspace& ws, double* imbalance) const {
 
 double Evaluator::quality(const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs, EvalWorkspace& ws) const {
   forward_kinematics(hand_, X_OB, dofs, ws.hand);
-  return contact_quality(ws, nullptr);
+  return contact_quality(ws, nullptr, false);
 }
 
-Evaluation Evaluator::collision(EvalWorkspace& ws) const {
+Evaluation Evaluator::collision(EvalWorkspace& ws, double clearance_m, double table_clearance_m) const {
   Evaluation e;
-  const float clear = static_cast<float>(params_.collision_clearance_m);
+  const float clear = static_cast<float>(clearance_m);
   const float slack = object_.sdf.spec().cell_m;  // interpolation error of the distance grid
   double deepest = 0;
   for (std::size_t l = 0; l < hand_.links.size(); ++l) {
@@ -93,10 +106,10 @@ Evaluation Evaluator::collision(EvalWorkspace& ws) const {
     // Table (z <= 0 in O): exact, per shape.
     for (const auto& s : link.shapes) {
       const double z = shape_lowest_z(s, X_OL * s.X_LS);
-      if (z < params_.collision_clearance_m) {
+      if (z < table_clearance_m) {
         hit = true;
         e.table_collision = true;
-        deepest = std::max(deepest, params_.collision_clearance_m - z);
+        deepest = std::max(deepest, table_clearance_m - z);
       }
     }
     // Object: the link's bounding sphere, then each patch's, then the samples.
@@ -131,16 +144,18 @@ Evaluation Evaluator::collision(EvalWorkspace& ws) const {
   return e;
 }
 
-Evaluation Evaluator::evaluate(const double* genes, EvalWorkspace& ws, bool with_imbalance) const {
+Evaluation Evaluator::evaluate(const double* genes, EvalWorkspace& ws, EvalExtras extras) const {
   const int b = hand_.eigengrasp_count();
   for (int i = 0; i < b; ++i) ws.amplitudes[i] = genes[6 + i];
   eigengrasps_to_dofs(hand_, ws.amplitudes, ws.dofs);
   forward_kinematics(hand_, space_.base_pose(hand_, genes), ws.dofs, ws.hand);
   double imbalance = 2;
-  const double q = contact_quality(ws, with_imbalance ? &imbalance : nullptr);
+  const double q = contact_quality(ws, extras.imbalance ? &imbalance : nullptr, extras.potential);
   Evaluation e = collision(ws);
   e.q_mm = q;
   e.imbalance = imbalance;
+  // A colliding hand's fitness is its penalty: its wrench space would not be used.
+  if (extras.potential && !e.collides) e.potential_epsilon = potential_.epsilon(ws.potential.data(), ws.potential_count);
   return e;
 }
 

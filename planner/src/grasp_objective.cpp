@@ -1,5 +1,6 @@
 #include "graspga/planner/grasp_objective.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -15,7 +16,12 @@ struct GraspObjective::Pool {
   CollisionPenalty penalty;
   ObjectiveParams objective;
 
-  bool wants_imbalance() const { return objective.kind == ObjectiveKind::kOpposition; }
+  EvalExtras extras() const {
+    EvalExtras x;
+    x.imbalance = objective.kind == ObjectiveKind::kOpposition;
+    x.potential = objective.kind == ObjectiveKind::kClosure;
+    return x;
+  }
 
   void fill(const Evaluation& e, Candidate& c) const {
     c.q_mm = e.q_mm;
@@ -24,6 +30,7 @@ struct GraspObjective::Pool {
     c.penetration_mm = e.penetration_mm;
     double f = e.q_mm;
     if (objective.kind == ObjectiveKind::kOpposition) f += objective.opposition_weight_mm * e.imbalance;
+    if (objective.kind == ObjectiveKind::kClosure) f -= objective.closure_weight_mm * std::max(0.0, e.potential_epsilon);
     c.fitness = e.collides ? f + penalty.offset_mm + penalty.per_mm * e.penetration_mm : f;
   }
   std::vector<EvalWorkspace> ws;  // one per thread, index 0 = the caller
@@ -42,7 +49,7 @@ struct GraspObjective::Pool {
     const std::size_t D = ev->space().dimension();
     const std::size_t begin = count * static_cast<std::size_t>(t) / T, end = count * static_cast<std::size_t>(t + 1) / T;
     for (std::size_t k = begin; k < end; ++k) {
-      fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], wants_imbalance()), out[k]);
+      fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], extras()), out[k]);
     }
   }
 
@@ -68,7 +75,7 @@ struct GraspObjective::Pool {
     if (workers.empty() || n < 2 * ws.size()) {  // small batches: not worth waking anyone
       const std::size_t D = ev->space().dimension();
       for (std::size_t k = 0; k < n; ++k) {
-        fill(ev->evaluate(g + k * D, ws[0], wants_imbalance()), o[k]);
+        fill(ev->evaluate(g + k * D, ws[0], extras()), o[k]);
       }
       return;
     }
@@ -108,10 +115,18 @@ GraspObjective::~GraspObjective() = default;
 ObjectiveKind parse_objective(const std::string& name) {
   if (name == "q") return ObjectiveKind::kQ;
   if (name == "opposition") return ObjectiveKind::kOpposition;
-  throw Error(ExitCode::kUsage, "--objective expects q or opposition, got '" + name + "'");
+  if (name == "closure") return ObjectiveKind::kClosure;
+  throw Error(ExitCode::kUsage, "--objective expects q, opposition or closure, got '" + name + "'");
 }
 
-const char* to_string(ObjectiveKind k) { return k == ObjectiveKind::kQ ? "q" : "opposition"; }
+const char* to_string(ObjectiveKind k) {
+  switch (k) {
+    case ObjectiveKind::kQ: return "q";
+    case ObjectiveKind::kOpposition: return "opposition";
+    case ObjectiveKind::kClosure: return "closure";
+  }
+  return "?";
+}
 
 const GeneBounds& GraspObjective::bounds() const { return evaluator_.space().bounds(); }
 

@@ -106,6 +106,7 @@ Eigen::Vector3f sdf_gradient(const SignedDistanceGrid& sdf, const Eigen::Vector3
 ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& start) {
   const HandModel& hand = ev.hand();
   ClosedGrasp g;
+  g.X_OB = X_OB;
   g.state = make_state(hand);
   g.dofs = start;
   const auto moved = links_moved_by_dof(hand);
@@ -169,6 +170,84 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
     }
     if (touching) g.contact_links.push_back(link.name);
   }
+  return g;
+}
+
+Eigen::Vector3d approach_direction_O(const HandModel& hand, const Eigen::Isometry3d& X_OB) {
+  return (X_OB.linear() * hand.X_BA.linear()).col(2);
+}
+
+namespace {
+
+Eigen::VectorXd opened(const HandModel& hand, const Eigen::VectorXd& dofs, double rad) {
+  Eigen::VectorXd out = dofs;
+  for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
+    const Dof& dof = hand.dofs[d];
+    if (dof.close == 0) continue;
+    const bool prismatic = hand.joints[static_cast<std::size_t>(dof.couplings[0].joint)].type == JointType::kPrismatic;
+    const double delta = -dof.close * (prismatic ? rad / 20.0 : rad);
+    out[static_cast<Eigen::Index>(d)] = std::min(std::max(dofs[static_cast<Eigen::Index>(d)] + delta, dof.lower), dof.upper);
+  }
+  return out;
+}
+
+}  // namespace
+
+Standoff make_standoff(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs, double distance_m,
+                       double clearance_m) {
+  const HandModel& hand = ev.hand();
+  EvalWorkspace ws = ev.make_workspace();
+  // Back along the approach direction, but never down towards the table (the table is known
+  // far better than the object's hidden side, so it keeps the search's clearance).
+  Eigen::Vector3d back = -approach_direction_O(hand, X_OB);
+  if (back.z() < 0) back.z() = 0;
+  if (back.norm() < 1e-6) back = Eigen::Vector3d::UnitZ();
+  back.normalize();
+  const double table_clearance = ev.params().collision_clearance_m;
+  for (double s : {distance_m, 0.5 * distance_m, 0.0}) {
+    for (double open : {0.0, 0.15, 0.3, 0.5}) {
+      Standoff out;
+      out.X_OB = X_OB;
+      out.X_OB.translation() += s * back;
+      out.approach_O = -back;
+      out.dofs = opened(hand, dofs, open);
+      forward_kinematics(hand, out.X_OB, out.dofs, ws.hand);
+      const Evaluation ce = ev.collision(ws, clearance_m, table_clearance);
+      if (!ce.collides) {
+        out.distance_m = s;
+        out.opened_rad = open;
+        out.clear = true;
+        return out;
+      }
+    }
+  }
+  Standoff out;
+  out.X_OB = X_OB;
+  out.dofs = dofs;
+  out.approach_O = -back;
+  return out;
+}
+
+ClosedGrasp execute_grasp(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs,
+                          const Eigen::Vector3d& direction_O, double max_approach_m) {
+  const HandModel& hand = ev.hand();
+  HandState st = make_state(hand);
+  const Eigen::Vector3d a = direction_O.normalized();
+  Eigen::Isometry3d X = X_OB;
+  double travelled = 0;
+  const double step = 0.001;
+  while (travelled + step <= max_approach_m + 1e-12) {
+    Eigen::Isometry3d next = X;
+    next.translation() += step * a;
+    forward_kinematics(hand, next, dofs, st);
+    bool touch = false;
+    for (std::size_t l = 0; l < hand.links.size() && !touch; ++l) touch = link_touches(ev, st, static_cast<int>(l));
+    if (touch) break;
+    X = next;
+    travelled += step;
+  }
+  ClosedGrasp g = close_hand(ev, X, dofs);
+  g.approach_m = travelled;
   return g;
 }
 

@@ -14,17 +14,77 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   GraspObjective objective(ev, req.threads, req.objective);
   GaParams ga = req.ga;
   if (req.rank_by_epsilon) ga.best_list_size = std::max(ga.best_list_size, req.epsilon_candidates);
-  out.search = make_optimizer(req.planner, ga)->run(objective, req.stop, req.seed, req.progress);
+  const int runs = std::max(1, req.restarts);
+  std::vector<Candidate> candidates;
+  if (runs == 1) {
+    out.search = make_optimizer(req.planner, ga)->run(objective, req.stop, req.seed, req.progress);
+    candidates = out.search.best_list;
+    candidates.push_back(out.search.best);
+  } else {
+    Termination part = req.stop;
+    part.max_evaluations = req.stop.max_evaluations / runs;
+    part.max_generations = req.stop.max_generations / runs;
+    part.max_seconds = req.stop.max_seconds / runs;
+    std::vector<std::vector<Candidate>> per_run;
+    for (int k = 0; k < runs; ++k) {
+      // splitmix64 of (seed, k): run 0 keeps the user's seed.
+      std::uint64_t z = req.seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      const std::uint64_t seed = k == 0 ? req.seed : z ^ (z >> 31);
+      const std::int64_t offset = out.search.evaluations, gen_offset = out.search.generations;
+      ProgressCallback progress;
+      if (req.progress)
+        progress = [&, offset, gen_offset](const HistoryRow& row) {
+          HistoryRow r = row;
+          r.evaluations += offset;
+          r.generation += gen_offset;
+          req.progress(r);
+        };
+      OptimizerResult r = make_optimizer(req.planner, ga)->run(objective, part, seed, progress);
+      for (auto& h : r.history) {
+        h.evaluations += offset;
+        h.generation += gen_offset;
+        out.search.history.push_back(h);
+      }
+      if (k == 0 || r.best.fitness < out.search.best.fitness) out.search.best = r.best;
+      per_run.push_back(r.best_list);
+      per_run.back().insert(per_run.back().begin(), r.best);
+      out.search.evaluations += r.evaluations;
+      out.search.generations += r.generations;
+      out.search.seconds += r.seconds;
+      out.search.status = r.status;
+      out.search.planner = r.planner;
+    }
+    // Round robin over the runs, so that every run's best candidates are examined.
+    for (std::size_t i = 0;; ++i) {
+      bool any = false;
+      for (const auto& list : per_run)
+        if (i < list.size()) {
+          candidates.push_back(list[i]);
+          any = true;
+        }
+      if (!any) break;
+    }
+    out.search.best_list = candidates;
+  }
   const auto t1 = Clock::now();
-  std::vector<Candidate> candidates = out.search.best_list;
-  candidates.push_back(out.search.best);
   const std::size_t examine = req.rank_by_epsilon ? std::max<std::size_t>(req.top, req.epsilon_candidates) : req.top;
-  out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm);
+  out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm, runs == 1);
   const CollisionChecker fcl(ev.hand(), ev.object().mesh_O);
   const double radius = std::max(ev.object().radius_m, 1e-3);
   for (auto& p : out.selection.pregrasps) {
     PlannedGrasp g;
-    g.closed = close_hand(ev, p.X_OB, p.dofs);
+    if (req.standoff_m > 0) {
+      g.start = make_standoff(ev, p.X_OB, p.dofs, req.standoff_m, req.standoff_clearance_m);
+      g.approach_max_m = g.start.distance_m + req.approach_extra_m;
+      g.closed = execute_grasp(ev, g.start.X_OB, g.start.dofs, g.start.approach_O, g.approach_max_m);
+    } else {
+      g.start.X_OB = p.X_OB;
+      g.start.dofs = p.dofs;
+      g.start.clear = true;
+      g.closed = close_hand(ev, p.X_OB, p.dofs);
+    }
     g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, radius, req.wrench);
     g.closed_collision_free = !fcl.check(g.closed.state).any();
     g.pregrasp = std::move(p);
@@ -42,7 +102,7 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   return out;
 }
 
-GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const Pregrasp& p,
+GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const PlannedGrasp& p,
                                          const TriangleMesh& mesh_O, const Eigen::Vector4d& table_O,
                                          const WrenchQualityParams& wrench) {
   // A frame T in which the true table is z = 0 (the checkers' and the closing's convention).
@@ -56,10 +116,14 @@ GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpac
   const Evaluator ev(hand, truth, space);
   GroundTruthVerdict v;
   HandState st = make_state(hand);
-  const Eigen::Isometry3d X_TB = X_TO * p.X_OB;
-  forward_kinematics(hand, X_TB, p.dofs, st);
-  v.pregrasp_collision_free = !CollisionChecker(hand, mesh_T).check(st).any();
-  const ClosedGrasp g = close_hand(ev, X_TB, p.dofs);
+  const Eigen::Isometry3d X_TB = X_TO * p.start.X_OB;
+  forward_kinematics(hand, X_TB, p.start.dofs, st);
+  const CollisionReport hit = CollisionChecker(hand, mesh_T).check(st);
+  v.pregrasp_collision_free = !hit.any();
+  v.pregrasp_collision = hit.object && hit.table ? "object+table" : hit.object ? "object" : hit.table ? "table" : "";
+  const ClosedGrasp g = p.approach_max_m > 0 ? execute_grasp(ev, X_TB, p.start.dofs, X_TO.linear() * p.start.approach_O,
+                                                           p.approach_max_m)
+                                             : close_hand(ev, X_TB, p.start.dofs);
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& q : mesh_T.vertices) centre += q.cast<double>();
   centre /= static_cast<double>(std::max<std::size_t>(1, mesh_T.vertices.size()));
@@ -69,6 +133,8 @@ GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpac
   v.force_closure = q.force_closure;
   v.epsilon = q.epsilon;
   v.contacts = g.contacts.size();
+  v.closed_dofs = g.dofs;
+  v.closed_X_OB = X_TO.inverse() * g.X_OB;
   return v;
 }
 

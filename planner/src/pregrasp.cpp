@@ -32,13 +32,14 @@ TriangleMesh hand_mesh(const HandModel& hand, const HandState& state) {
 }
 
 PregraspSelection select_pregrasps(const Evaluator& ev, const std::vector<Candidate>& candidates, std::size_t top_k,
-                                   double max_q_mm) {
+                                   double max_q_mm, bool sort_by_fitness) {
   PregraspSelection out;
   const HandModel& hand = ev.hand();
   const CollisionChecker fcl(hand, ev.object().mesh_O);
   EvalWorkspace ws = ev.make_workspace();
   std::vector<Candidate> sorted = candidates;
-  std::stable_sort(sorted.begin(), sorted.end(), [](const Candidate& a, const Candidate& b) { return a.fitness < b.fitness; });
+  if (sort_by_fitness)
+    std::stable_sort(sorted.begin(), sorted.end(), [](const Candidate& a, const Candidate& b) { return a.fitness < b.fitness; });
   for (const Candidate& c : sorted) {
     if (out.pregrasps.size() >= top_k) break;
     if (c.collides) continue;

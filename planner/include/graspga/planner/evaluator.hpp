@@ -11,6 +11,7 @@
 #include "graspga/planner/hand_model.hpp"
 #include "graspga/planner/kinematics.hpp"
 #include "graspga/planner/object_fields.hpp"
+#include "graspga/planner/potential_quality.hpp"
 #include "graspga/planner/search_space.hpp"
 #include "graspga/reconstruction/object_model.hpp"
 
@@ -47,6 +48,14 @@ struct QualityParams {
   /// the table, a shape's lowest point) closer than this counts as a collision. It absorbs
   /// the distance grid's error (about 1 mm), so that what the grid passes, FCL passes too.
   double collision_clearance_m = 0.001;
+  /// Coulomb coefficient of the potential wrench space (Evaluation::potential_epsilon).
+  double potential_friction = 1.0;
+};
+
+/// What an evaluation computes beyond Q and collision; each costs nothing when off.
+struct EvalExtras {
+  bool imbalance = false;  ///< Evaluation::imbalance
+  bool potential = false;  ///< Evaluation::potential_epsilon (skipped when the hand collides)
 };
 
 /// Per-thread state of the evaluator.
@@ -55,6 +64,8 @@ struct EvalWorkspace {
   Eigen::VectorXd amplitudes, dofs;
   std::vector<double> delta_mm;         ///< per-contact terms of the last evaluation
   std::vector<int> nearest_point;       ///< per-contact nearest object point index
+  std::vector<PotentialContact> potential;  ///< the near, facing contacts of the last evaluation
+  int potential_count = 0;
 };
 
 struct Evaluation {
@@ -64,6 +75,12 @@ struct Evaluation {
   /// by its radius; w_i = max(0, cos_i) exp(-d_i / 10 mm). 0 when they balance (necessary for
   /// frictionless force closure), large when all push the same way. 2 when no contact is near.
   double imbalance = 2;
+  /// The approximate signed L1 epsilon (PotentialWrenchSpace) of the virtual contacts as
+  /// potential contacts at their nearest object points, pushing along the contact-to-object
+  /// direction, weighted w_i = max(0, cos_i) exp(-d_i / 10 mm) (those under 0.05 left out):
+  /// > 0 when closing the hand where it is would likely enclose the object's wrenches. -1 when
+  /// not computed or no contact is near.
+  double potential_epsilon = -1;
   bool collides = false;           ///< grid test: a link inside the object or below the table
   bool table_collision = false;
   double penetration_mm = 0;       ///< deepest incursion of a link sample into the clearance (mm)
@@ -75,13 +92,16 @@ class Evaluator {
   Evaluator(const HandModel& hand, const ObjectGeometry& object, const SearchSpace& space, QualityParams params = {});
   EvalWorkspace make_workspace() const;
   /// @param genes dimension() values in the search space's units.
-  /// @param with_imbalance also compute Evaluation::imbalance (the opposition objective);
-  /// otherwise it stays at its default and costs nothing.
-  Evaluation evaluate(const double* genes, EvalWorkspace& ws, bool with_imbalance = false) const;
+  /// @param extras what to compute beyond Q and collision (the other fields keep their defaults).
+  Evaluation evaluate(const double* genes, EvalWorkspace& ws, EvalExtras extras = {}) const;
   /// Q only, at a given base pose and DOFs (for tests and analysis).
   double quality(const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs, EvalWorkspace& ws) const;
   /// Collision of the hand in its current workspace state (after evaluate/quality).
-  Evaluation collision(EvalWorkspace& ws) const;
+  Evaluation collision(EvalWorkspace& ws) const {
+    return collision(ws, params_.collision_clearance_m, params_.collision_clearance_m);
+  }
+  /// The same with other clearances from the object and the table (metres).
+  Evaluation collision(EvalWorkspace& ws, double object_clearance_m, double table_clearance_m) const;
 
   const HandModel& hand() const { return hand_; }
   const ObjectGeometry& object() const { return object_; }
@@ -89,11 +109,12 @@ class Evaluator {
   const QualityParams& params() const { return params_; }
 
  private:
-  double contact_quality(EvalWorkspace& ws, double* imbalance) const;
+  double contact_quality(EvalWorkspace& ws, double* imbalance, bool potential) const;
   const HandModel& hand_;
   const ObjectGeometry& object_;
   const SearchSpace& space_;
   QualityParams params_;
+  PotentialWrenchSpace potential_;
 };
 
 }  // namespace graspga

@@ -22,12 +22,17 @@ struct CollisionPenalty {
 enum class ObjectiveKind {
   kQ,           ///< the paper's Q
   kOpposition,  ///< Q + opposition_weight_mm x Evaluation::imbalance: near, facing contacts that oppose
+  /// Q - closure_weight_mm x max(0, Evaluation::potential_epsilon): the paper's Q until the
+  /// near, facing contacts' potential wrench space contains the origin, then a reward that
+  /// grows with its epsilon.
+  kClosure,
 };
 struct ObjectiveParams {
   ObjectiveKind kind = ObjectiveKind::kQ;
   double opposition_weight_mm = 25.0;
+  double closure_weight_mm = 200.0;
 };
-/// "q" or "opposition". @throws Error(kUsage).
+/// "q", "opposition" or "closure". @throws Error(kUsage).
 ObjectiveKind parse_objective(const std::string& name);
 const char* to_string(ObjectiveKind k);
 

@@ -26,11 +26,24 @@ struct PlanRequest {
   bool rank_by_epsilon = false;
   std::size_t epsilon_candidates = 20;
   WrenchQualityParams wrench;
+  /// Execution of each pregrasp: 0 closes the hand where the search left it (the paper's
+  /// auto-grasp); > 0 backs it off by this much along its approach direction (make_standoff,
+  /// keeping `standoff_clearance_m` from the model) and executes the grasp from there (a
+  /// guarded approach of up to standoff + `approach_extra_m`, then closing).
+  double standoff_m = 0;
+  double standoff_clearance_m = 0.005;
+  double approach_extra_m = 0.03;
+  /// Independent runs of the optimiser that share the budget (each gets 1/restarts of the
+  /// evaluations, generations and seconds; run k > 0 is seeded from seed and k); their best
+  /// lists are pooled. More runs: more distinct grasp families among the candidates.
+  int restarts = 1;
   ProgressCallback progress;
 };
 
 struct PlannedGrasp {
-  Pregrasp pregrasp;
+  Pregrasp pregrasp;  ///< where the search left the hand (its Q is the search's)
+  Standoff start;     ///< where the robot goes first; the grasp is executed from here
+  double approach_max_m = 0;  ///< the guarded approach's longest travel from `start`
   ClosedGrasp closed;
   WrenchQuality quality;
   bool closed_collision_free = false;  ///< FCL, the closed hand against the object and the table
@@ -50,15 +63,20 @@ PlanOutcome plan_grasps(const Evaluator& evaluator, const PlanRequest& request);
 /// on the true mesh, and the closed grasp's wrench space there.
 struct GroundTruthVerdict {
   bool pregrasp_collision_free = false;
+  std::string pregrasp_collision;  ///< "object", "table", "object+table" or empty
   bool force_closure = false;
   double epsilon = 0;
   std::size_t contacts = 0;
+  Eigen::VectorXd closed_dofs;  ///< the hand closed on the truth
+  Eigen::Isometry3d closed_X_OB = Eigen::Isometry3d::Identity();  ///< its base pose (after the approach), in O
   bool success() const { return pregrasp_collision_free && force_closure; }
 };
 
 /// @param true_mesh_O the true object mesh in the model's object frame O;
 /// @param true_table_O the true table plane in O (n . p + d = 0, n up).
-GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const Pregrasp& pregrasp,
+/// The grasp is executed on the truth as planned: from `grasp.start` (collision-checked), a
+/// guarded approach of up to `grasp.approach_max_m`, then closing.
+GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const PlannedGrasp& grasp,
                                          const TriangleMesh& true_mesh_O, const Eigen::Vector4d& true_table_O,
                                          const WrenchQualityParams& wrench);
 

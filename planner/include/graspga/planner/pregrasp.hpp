@@ -35,7 +35,8 @@ TriangleMesh hand_mesh(const HandModel& hand, const HandState& state);
 
 /// Re-evaluates and FCL-checks `candidates` (e.g. OptimizerResult::best_list, plus the best).
 /// Candidates with Q above `max_q_mm` are not pregrasps of this object (the hand is not at it).
+/// They are examined best fitness first, or in the given order with `sort_by_fitness` false.
 PregraspSelection select_pregrasps(const Evaluator& evaluator, const std::vector<Candidate>& candidates, std::size_t top_k,
-                                   double max_q_mm = std::numeric_limits<double>::infinity());
+                                   double max_q_mm = std::numeric_limits<double>::infinity(), bool sort_by_fitness = true);
 
 }  // namespace graspga

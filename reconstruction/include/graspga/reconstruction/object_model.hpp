@@ -33,7 +33,7 @@ struct ReconstructionParams {
   /// observed surface (by more than `mirror_visibility_tol_m`) is taken.
   double mirror_step_m = 0.002;
   double mirror_max_shift_m = 0.12;
-  double mirror_visibility_tol_m = 0.008;
+  double mirror_visibility_tol_m = 0.003;
   double mirror_max_violation = 0.03;
   /// Inferred points closer than this to an observed point are dropped as redundant.
   double inferred_min_spacing_m = 0.004;
