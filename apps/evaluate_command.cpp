@@ -26,7 +26,9 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                                              "pipeline), then close the hand on the ground-truth mesh and check force "
                                              "closure and collisions there");
   cmd->add_option("--hands", o.hands, "hands to evaluate")->delimiter(',')->capture_default_str();
-  cmd->add_option("--configs", o.configs, "OBJECTIVE:RANKING pairs: objective q|opposition|closure, ranking q|epsilon")
+  cmd->add_option("--configs", o.configs, "configurations compared: 'paper' (the paper's planner as a whole: Q, one GA run, paper space, "
+                                       "1 mm clearance, closed where the search left it, ranked by Q) or OBJECTIVE:RANKING pairs "
+                                       "(objective q|opposition|closure, ranking q|epsilon) planned with the other options")
       ->delimiter(',')->capture_default_str();
   cmd->add_option("--objects", o.objects, "glass, saucer, toothpaste, bottle (generated) and mustard, gelatin (YCB meshes)")
       ->delimiter(',')->capture_default_str();
@@ -48,6 +50,11 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                                                "close where the search left it")->capture_default_str();
   cmd->add_option("--restarts", o.restarts, "independent optimiser runs sharing the budget; their candidates are pooled")
       ->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--hidden-margin", o.hidden_margin_mm, "extra distance kept from the model's inferred (unseen) side, mm")
+      ->capture_default_str();
+  cmd->add_option("--robust-shift", o.robust_shift_mm, "with epsilon ranking: re-execute the best grasps from starts "
+                                                      "shifted this much sideways and prefer those that still hold, mm; 0: off")
+      ->capture_default_str();
   cmd->add_option("--clearance", o.clearance_mm, "distance the hand keeps from the object model and the table while "
                                                  "searching and closing, mm")->capture_default_str();
   cmd->add_option("--out", o.out, "output folder: results.csv and summary.md")->capture_default_str();
@@ -142,18 +149,45 @@ int run_evaluate(const EvaluateOptions& o) {
   std::string ycb = o.ycb_dir;
   if (ycb.empty()) ycb = std::string(GRASPGA_SOURCE_DIR) + "/../shared/data/ycb";
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // A configuration: the request, the search space and the clearances it plans with.
   struct Config {
-    ObjectiveKind objective;
-    bool rank_epsilon;
     std::string name;
+    PlanRequest req;
+    std::string space;
+    double clearance_m = 0, hidden_margin_m = 0;
   };
+  PlanRequest common;  // the options given (the defaults of `graspga plan` otherwise)
+  common.stop.max_evaluations = o.evaluations;
+  common.seed = o.seed;
+  common.threads = threads;
+  common.objective.closure_weight_mm = o.closure_weight_mm;
+  common.epsilon_candidates = static_cast<std::size_t>(std::max(1, o.candidates));
+  common.top = 1;
+  common.standoff_m = 0.001 * o.standoff_mm;
+  common.restarts = o.restarts;
+  common.robust_shift_m = 0.001 * o.robust_shift_mm;
+  common.wrench.friction = o.friction;
   std::vector<Config> configs;
   for (const auto& c : o.configs) {
+    if (c == "paper") {  // the paper's planner as a whole, whatever the other options say
+      Config k{c, PlanRequest::paper(), "paper", 0.001, 0};
+      k.req.stop = common.stop;
+      k.req.seed = common.seed;
+      k.req.threads = common.threads;
+      k.req.top = 1;
+      k.req.wrench = common.wrench;
+      configs.push_back(k);
+      continue;
+    }
     const auto colon = c.find(':');
-    if (colon == std::string::npos) throw Error(ExitCode::kUsage, "--configs expects OBJECTIVE:RANKING, got '" + c + "'");
+    if (colon == std::string::npos)
+      throw Error(ExitCode::kUsage, "--configs expects paper or OBJECTIVE:RANKING, got '" + c + "'");
     const std::string rank = c.substr(colon + 1);
     if (rank != "q" && rank != "epsilon") throw Error(ExitCode::kUsage, "--configs: ranking must be q or epsilon, got '" + rank + "'");
-    configs.push_back({parse_objective(c.substr(0, colon)), rank == "epsilon", c});
+    Config k{c, common, o.space, 0.001 * o.clearance_mm, 0.001 * o.hidden_margin_mm};
+    k.req.objective.kind = parse_objective(c.substr(0, colon));
+    k.req.rank_by_epsilon = rank == "epsilon";
+    configs.push_back(k);
   }
   std::error_code ec;
   fs::create_directories(o.out, ec);
@@ -224,24 +258,15 @@ int run_evaluate(const EvaluateOptions& o) {
             std::size_t model_contacts = 0;
             GroundTruthVerdict v;
             if (segmented) {
-              const ObjectGeometry geometry = make_object_geometry(model);
+              ObjectGeometryParams gp;
+              gp.hidden_margin_m = static_cast<float>(cfg.hidden_margin_m);
+              const ObjectGeometry geometry = make_object_geometry(model, gp);
               const SearchSpace space =
-                  o.space == "auto" ? SearchSpace::scaled_to_object(hand, geometry.extent_O_m) : SearchSpace::paper(hand);
+                  cfg.space == "auto" ? SearchSpace::scaled_to_object(hand, geometry.extent_O_m) : SearchSpace::paper(hand);
               QualityParams qp;
-              qp.collision_clearance_m = 0.001 * o.clearance_mm;
+              qp.collision_clearance_m = cfg.clearance_m;
               const Evaluator ev(hand, geometry, space, qp);
-              PlanRequest req;
-              req.stop.max_evaluations = o.evaluations;
-              req.seed = o.seed;
-              req.threads = threads;
-              req.objective.kind = cfg.objective;
-              req.objective.closure_weight_mm = o.closure_weight_mm;
-              req.rank_by_epsilon = cfg.rank_epsilon;
-              req.epsilon_candidates = static_cast<std::size_t>(std::max(1, o.candidates));
-              req.top = 1;
-              req.standoff_m = 0.001 * o.standoff_mm;
-              req.restarts = o.restarts;
-              req.wrench.friction = o.friction;
+              const PlanRequest& req = cfg.req;
               const auto t0 = std::chrono::steady_clock::now();
               const PlanOutcome plan = plan_grasps(ev, req);
               ms = segment_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -4,11 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "graspga/planner/pipeline.hpp"
+
 namespace graspga::app {
 
 struct EvaluateOptions {
   std::vector<std::string> hands{"barrett"};
-  std::vector<std::string> configs{"q:q", "opposition:epsilon"};
+  std::vector<std::string> configs{"paper", "q:epsilon", "closure:epsilon"};
   std::vector<std::string> objects{"glass", "saucer", "toothpaste", "bottle", "mustard", "gelatin"};
   std::string ycb_dir;
   int poses = 2, views = 2;
@@ -16,12 +18,15 @@ struct EvaluateOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   double friction = 1.0;
-  double clearance_mm = 1.0;
-  std::string space = "paper";
-  int candidates = 20;
-  double closure_weight_mm = 200.0;
-  double standoff_mm = 0;
-  int restarts = 1;
+  // The others default to those of `graspga plan` (PlanRequest{} and graspga::defaults).
+  double clearance_mm = 1000.0 * defaults::kClearanceM;
+  std::string space = defaults::kSpace;
+  int candidates = static_cast<int>(PlanRequest{}.epsilon_candidates);
+  double closure_weight_mm = PlanRequest{}.objective.closure_weight_mm;
+  double standoff_mm = 1000.0 * PlanRequest{}.standoff_m;
+  int restarts = PlanRequest{}.restarts;
+  double hidden_margin_mm = 0;
+  double robust_shift_mm = 0;
   std::string out = "out/evaluate";
   bool quiet = false;
   bool pictures = false;

@@ -33,9 +33,12 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
   add_perception_options(*cmd, o.perception);
   cmd->add_option("--hand", o.hand, "hand: barrett, human, parallel, a name on GRASPGA_HAND_PATH, or a sidecar .yaml")
       ->capture_default_str();
-  cmd->add_option("--objective", o.objective, "what the search minimises: q (the paper's Q) or opposition "
-                                             "(Q + a penalty on one-sided contacts; docs/holding.md)")
+  cmd->add_option("--objective", o.objective, "what the search minimises: q (the paper's Q), opposition (Q + a penalty "
+                                             "on one-sided contacts) or closure (Q - a reward for near contacts whose "
+                                             "potential wrench space holds the object); docs/holding.md")
       ->capture_default_str();
+  cmd->add_option("--closure-weight", o.closure_weight_mm, "objective closure: mm of Q that one unit of potential epsilon "
+                                                          "is worth")->capture_default_str();
   cmd->add_option("--planner", o.planner, "optimiser: ga (the paper's), random, sa (simulated annealing)")->capture_default_str();
   cmd->add_option("--evaluations", o.evaluations,
                   "evaluation budget (default " + std::to_string(kDefaultEvaluations) + " when --generations is not given)");
@@ -56,9 +59,23 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
   cmd->add_option("--max-q", o.max_q_mm, "report no pregrasp whose Q exceeds this, mm (the hand is not at the object)")
       ->capture_default_str();
   cmd->add_option("--friction", o.friction, "friction coefficient for the closed grasp's wrench space")->capture_default_str();
-  cmd->add_option("--rank-by", o.rank_by, "order of the reported grasps: q (the paper's pregrasp quality) or epsilon")
+  cmd->add_option("--rank-by", o.rank_by, "order of the reported grasps: q (the paper's pregrasp quality) or epsilon "
+                                          "(of the executed grasp, closed on the model)")
       ->capture_default_str();
+  cmd->add_option("--candidates", o.candidates, "with --rank-by epsilon: distinct candidates executed and scored")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--standoff", o.standoff_mm, "each pregrasp starts this far back along its approach direction and its "
+                                               "grasp is executed from there (guarded approach, then closing), mm; 0: "
+                                               "closed where the search left it (the paper)")
+      ->capture_default_str()->check(CLI::Range(0.0, 200.0));
+  cmd->add_option("--restarts", o.restarts, "independent GA runs sharing the budget, their candidates pooled")
+      ->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--hidden-margin", o.hidden_margin_mm, "extra distance the search keeps from the model's inferred "
+                                                         "(unseen) side, mm")
+      ->capture_default_str()->check(CLI::Range(0.0, 50.0));
   cmd->add_flag("-q,--quiet", o.quiet, "no progress bar, no summary");
+  cmd->add_flag("--paper", o.paper, "the paper's planner as a whole: --objective q --rank-by q --space paper --clearance 1 "
+                                    "--standoff 0 --restarts 1 (options given explicitly, or in --config, still win)");
   cmd->add_flag("--print-config", o.print_config, "print the options in force with their units and exit");
   cmd->add_option("--config", o.config, "YAML file with any of these options by long name (flags override it), "
                                        "e.g. 'hand: human'");
@@ -127,6 +144,16 @@ double open_aperture_m(const HandModel& hand) {
 
 int run_plan(PlanOptions& o) {
   if (!o.config.empty()) apply_config_file(*o.command, o.config);
+  if (o.paper) {
+    const std::pair<const char*, const char*> preset[] = {{"--objective", "q"},  {"--rank-by", "q"},  {"--space", "paper"},
+                                                         {"--clearance", "1"}, {"--standoff", "0"}, {"--restarts", "1"}};
+    for (const auto& [name, value] : preset) {
+      CLI::Option* opt = o.command->get_option(name);
+      if (opt->count() > 0) continue;
+      opt->add_result(value);
+      opt->run_callback();
+    }
+  }
   if (o.print_config) {
     std::cout << describe_options(*o.command);
     return 0;
@@ -153,7 +180,9 @@ int run_plan(PlanOptions& o) {
   const ObjectModel model = build_object_model(scene.objects[static_cast<std::size_t>(target)], scene.plane, po.recon);
   const auto t3 = Clock::now();
   const HandModel hand = load_hand(find_hand(o.hand));
-  const ObjectGeometry object = make_object_geometry(model);
+  ObjectGeometryParams geometry_params;
+  geometry_params.hidden_margin_m = static_cast<float>(0.001 * o.hidden_margin_mm);
+  const ObjectGeometry object = make_object_geometry(model, geometry_params);
   const SearchSpace space = o.space == "auto" ? SearchSpace::scaled_to_object(hand, object.extent_O_m) : SearchSpace::paper(hand);
   QualityParams quality;
   quality.collision_clearance_m = 0.001 * o.clearance_mm;
@@ -172,6 +201,10 @@ int run_plan(PlanOptions& o) {
   req.top = static_cast<std::size_t>(o.top);
   req.max_q_mm = o.max_q_mm;
   req.rank_by_epsilon = o.rank_by == "epsilon";
+  req.epsilon_candidates = static_cast<std::size_t>(o.candidates);
+  req.objective.closure_weight_mm = o.closure_weight_mm;
+  req.standoff_m = 0.001 * o.standoff_mm;
+  req.restarts = o.restarts;
   req.wrench.friction = o.friction;
   const std::int64_t budget = stop.max_evaluations ? stop.max_evaluations : stop.max_generations * (o.population + 2);
   ProgressBar bar(!o.quiet, budget);
@@ -203,6 +236,8 @@ int run_plan(PlanOptions& o) {
                {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
   j["planner"] = {{"name", result.planner}, {"objective", to_string(req.objective.kind)}, {"rank_by", o.rank_by}, {"seed", o.seed}, {"threads", threads}, {"population", o.population},
                   {"p_crossover", o.p_crossover}, {"p_mutation", o.p_mutation}, {"space", o.space},
+                  {"restarts", o.restarts}, {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
+                  {"clearance_m", 0.001 * o.clearance_mm},
                   {"budget", {{"evaluations", stop.max_evaluations}, {"generations", stop.max_generations}, {"seconds", stop.max_seconds}}},
                   {"status", to_string(result.status)}, {"evaluations", result.evaluations}, {"generations", result.generations}};
   j["object"] = {{"id", target}, {"X_CO", pose_json(X_CO)}, {"extent_O_m", vec3(object.extent_O_m)}, {"radius_m", object.radius_m},
@@ -213,9 +248,10 @@ int run_plan(PlanOptions& o) {
   for (std::size_t rank = 0; rank < plan.grasps.size(); ++rank) {
     const Pregrasp& p = plan.grasps[rank].pregrasp;
     const PlannedGrasp& c = plan.grasps[rank];
-    json dofs = json::object(), joints = json::object(), cdofs = json::object(), cjoints = json::object();
+    json dofs = json::object(), joints = json::object(), cdofs = json::object(), cjoints = json::object(), sdofs = json::object();
     for (int d = 0; d < hand.dof_count(); ++d) {
       dofs[hand.dofs[static_cast<std::size_t>(d)].name] = p.dofs[d];
+      sdofs[hand.dofs[static_cast<std::size_t>(d)].name] = c.start.dofs[d];
       cdofs[hand.dofs[static_cast<std::size_t>(d)].name] = c.closed.dofs[d];
     }
     for (std::size_t k = 0; k < hand.joints.size(); ++k) {
@@ -240,8 +276,20 @@ int run_plan(PlanOptions& o) {
          {"dof_values", dofs},
          {"joint_values", joints},
          {"contacts", contacts},
+         {"execution",
+          {{"start_pose_camera", pose_json(X_CO * c.start.X_OB)},
+           {"start_pose_object", pose_json(c.start.X_OB)},
+           {"start_dof_values", sdofs},
+           {"approach_direction_camera", vec3(X_CO.linear() * c.start.approach_O)},
+           {"approach_direction_object", vec3(c.start.approach_O)},
+           {"standoff_m", c.start.distance_m},
+           {"start_clear_of_model", c.start.clear},
+           {"approach_max_m", c.approach_max_m},
+           {"approach_travelled_m", c.closed.approach_m}}},
          {"closed_grasp",
-          {{"dof_values", cdofs},
+          {{"pose_camera", pose_json(X_CO * c.closed.X_OB)},
+           {"pose_object", pose_json(c.closed.X_OB)},
+           {"dof_values", cdofs},
            {"joint_values", cjoints},
            {"contact_links", c.closed.contact_links},
            {"contacts", c.closed.contacts.size()},

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "graspga/planner/pipeline.hpp"
+
 #include "segment_command.hpp"
 
 namespace graspga::app {
@@ -11,7 +13,7 @@ struct PlanOptions {
   PerceptionOptions perception;
   std::string hand = "barrett";
   std::string planner = "ga";
-  std::string objective = "q";
+  std::string objective = to_string(PlanRequest{}.objective.kind);
   std::int64_t evaluations = 0;   // 0: the default budget (generations unset too)
   std::int64_t generations = 0;
   double max_seconds = 0;
@@ -19,13 +21,19 @@ struct PlanOptions {
   int threads = 0;                // 0: all cores
   int top = 5;
   std::string out = "out/plan";
-  std::string space = "paper";
+  std::string space = defaults::kSpace;
   int population = 100;
   double p_crossover = 0.8, p_mutation = 0.1;
   double friction = 1.0;
   double max_q_mm = 100.0;
-  double clearance_mm = 1.0;
-  std::string rank_by = "q";
+  double clearance_mm = 1000.0 * defaults::kClearanceM;
+  std::string rank_by = PlanRequest{}.rank_by_epsilon ? "epsilon" : "q";
+  double standoff_mm = 1000.0 * PlanRequest{}.standoff_m;
+  int restarts = PlanRequest{}.restarts;
+  int candidates = static_cast<int>(PlanRequest{}.epsilon_candidates);
+  double hidden_margin_mm = 0;
+  double closure_weight_mm = PlanRequest{}.objective.closure_weight_mm;
+  bool paper = false;  // the paper's planner as a whole
   bool quiet = false;
   bool print_config = false;
   std::string config;

@@ -30,6 +30,13 @@ ObjectGeometry make_object_geometry(const ObjectModel& m, const ObjectGeometryPa
   mesh.transform(X_OC);
   ObjectGeometry g = make_object_geometry(m.points_O(), mesh, p);
   g.extent_O_m = m.extent_O.cast<double>();
+  if (p.hidden_margin_m > 0 && m.observed_count() < m.points_C.size()) {
+    const float margin = p.hidden_margin_m;
+    const ClosestPointGrid& cp = g.closest;
+    g.sdf.offset([&](const Eigen::Vector3f& c) {
+      return m.observed[static_cast<std::size_t>(cp.nearest(c))] ? 0.0f : margin;
+    });
+  }
   return g;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <tuple>
 
 #include "graspga/planner/collision_checker.hpp"
 
@@ -91,11 +92,39 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
     out.grasps.push_back(std::move(g));
   }
   out.selection.pregrasps.clear();  // moved into grasps
-  if (req.rank_by_epsilon)
-    std::stable_sort(out.grasps.begin(), out.grasps.end(), [](const PlannedGrasp& a, const PlannedGrasp& b) {
-      const double ea = a.closed_collision_free ? a.quality.epsilon : -1, eb = b.closed_collision_free ? b.quality.epsilon : -1;
-      return ea != eb ? ea > eb : a.pregrasp.q_mm < b.pregrasp.q_mm;
-    });
+  if (req.rank_by_epsilon) {
+    // Grasps that hold on the model first; among them those whose start is clear of the
+    // model (a wrong model is less likely to be hit on the way), then by epsilon.
+    auto key = [](const PlannedGrasp& g) {
+      return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
+    };
+    auto by_key = [&](const PlannedGrasp& a, const PlannedGrasp& b) {
+      const auto ka = key(a), kb = key(b);
+      return ka != kb ? ka > kb : a.pregrasp.q_mm < b.pregrasp.q_mm;
+    };
+    std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    if (req.robust_shift_m > 0) {
+      for (std::size_t i = 0; i < out.grasps.size() && i < req.robust_candidates; ++i) {
+        PlannedGrasp& g = out.grasps[i];
+        if (!g.holds()) break;
+        const Eigen::Vector3d a = g.start.approach_O.normalized();
+        const Eigen::Vector3d e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+        for (const Eigen::Vector3d& d : {e1, Eigen::Vector3d(-e1), e2, Eigen::Vector3d(-e2)}) {
+          Eigen::Isometry3d X = g.start.X_OB;
+          X.translation() += req.robust_shift_m * d;
+          const ClosedGrasp c = g.approach_max_m > 0 ? execute_grasp(ev, X, g.start.dofs, a, g.approach_max_m)
+                                                     : close_hand(ev, X, g.start.dofs);
+          ++g.robust_trials;
+          g.robust_holds += wrench_quality(c.contacts, ev.object().centre_O, radius, req.wrench).force_closure;
+        }
+      }
+      std::stable_sort(out.grasps.begin(), out.grasps.end(), [&](const PlannedGrasp& a, const PlannedGrasp& b) {
+        if (a.holds() != b.holds()) return a.holds();
+        if (a.robust_holds != b.robust_holds) return a.robust_holds > b.robust_holds;
+        return by_key(a, b);
+      });
+    }
+  }
   if (out.grasps.size() > req.top) out.grasps.resize(req.top);
   out.search_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.finish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();

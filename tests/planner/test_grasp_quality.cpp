@@ -5,6 +5,7 @@
 #include "graspga/planner/grasp_quality.hpp"
 #include "graspga/planner/pregrasp.hpp"
 #include "graspga/planner/grasp_objective.hpp"
+#include "graspga/planner/potential_quality.hpp"
 #include "graspga/scenegen/scenegen.hpp"
 
 namespace graspga {
@@ -132,6 +133,110 @@ TEST(AutoGrasp, ParallelGripperClosesOnABoxAndHolds) {
   p.friction = 1.0;
   const WrenchQuality q = wrench_quality(g.contacts, Eigen::Vector3d(0, 0, 0.05), 0.07, p);
   EXPECT_TRUE(q.force_closure) << q.wrenches << " wrenches";
+}
+
+
+/// Potential contacts on the unit sphere at the given outward directions, pushing inwards.
+std::vector<PotentialContact> potential_on_sphere(const std::vector<Eigen::Vector3d>& dirs, double w = 1) {
+  std::vector<PotentialContact> out;
+  for (const auto& d : dirs) {
+    PotentialContact c;
+    c.r = d.normalized();
+    c.f = -c.r;
+    c.w = w;
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(PotentialWrenchSpace, OpposingContactsOnASphereAreInClosure) {
+  const double s = std::sqrt(3.0) / 2;
+  const std::vector<std::vector<Eigen::Vector3d>> grasps{
+      {{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}},
+      {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}};
+  for (const auto& dirs : grasps) {
+    for (double mu : {0.5, 1.0}) {
+      const PotentialWrenchSpace pws(mu);
+      const auto pc = potential_on_sphere(dirs);
+      const double eps = pws.epsilon(pc.data(), static_cast<int>(pc.size()));
+      EXPECT_GT(eps, 0) << dirs.size() << " contacts, mu " << mu;
+      // An upper bound of the exact epsilon of the circular cones, which contain the 8-edge
+      // cones of wrench_quality: never below qhull's value, and close to it.
+      WrenchQualityParams p;
+      p.friction = mu;
+      const WrenchQuality q = wrench_quality(on_sphere(dirs), Eigen::Vector3d::Zero(), 1.0, p);
+      ASSERT_TRUE(q.force_closure);
+      EXPECT_GE(eps, q.epsilon - 1e-9);
+      EXPECT_LT(eps, 3.0 * q.epsilon) << dirs.size() << " contacts, mu " << mu;
+      // Weights scale the wrenches, and so epsilon.
+      const auto half = potential_on_sphere(dirs, 0.5);
+      EXPECT_NEAR(pws.epsilon(half.data(), static_cast<int>(half.size())), 0.5 * eps, 1e-12);
+    }
+  }
+}
+
+TEST(PotentialWrenchSpace, OneSidedOrTooFewContactsAreNot) {
+  const PotentialWrenchSpace pws(1.0);
+  // All pushing down from the upper hemisphere: the direction +z separates them exactly.
+  const auto top = potential_on_sphere({{0, 0, 1}, {0.3, 0, 1}, {-0.3, 0.2, 1}, {0, -0.3, 1}});
+  EXPECT_LT(pws.epsilon(top.data(), static_cast<int>(top.size())), 0);
+  // Two antipodal frictionless contacts cannot resist a sideways push.
+  const PotentialWrenchSpace frictionless(0.0);
+  const auto two = potential_on_sphere({{1, 0, 0}, {-1, 0, 0}});
+  EXPECT_LE(frictionless.epsilon(two.data(), 2), 1e-12);
+  // One contact, or none.
+  EXPECT_LT(pws.epsilon(two.data(), 1), 0);
+  EXPECT_EQ(pws.epsilon(nullptr, 0), -1.0);
+  EXPECT_EQ(pws.directions(), 72);
+}
+
+TEST(PotentialWrenchSpace, EvaluatorComputesItOnlyWhenAsked) {
+  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
+  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);
+  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
+  const SearchSpace space = SearchSpace::paper(hand);
+  const Evaluator ev(hand, obj, space);
+  EvalWorkspace ws = ev.make_workspace();
+  // The gripper straddling the box at mid-height, pads open 2 mm beyond its faces: the pads'
+  // contacts face each other across the box and are near, so their potential grasp holds.
+  const Eigen::Isometry3d X_OA = Eigen::Translation3d(0, 0, 0.06) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  std::vector<double> genes = space.genes_for(X_OA, Eigen::VectorXd::Constant(hand.eigengrasp_count(), 0.0));
+  const Evaluation plain = ev.evaluate(genes.data(), ws);
+  EXPECT_EQ(plain.potential_epsilon, -1.0);
+  EvalExtras extras;
+  extras.potential = true;
+  const Evaluation e = ev.evaluate(genes.data(), ws, extras);
+  EXPECT_EQ(e.q_mm, plain.q_mm);  // the extra measure does not change Q
+  if (!e.collides) {
+    EXPECT_GT(ws.potential_count, 0);
+  }
+}
+
+TEST(Execution, StandoffIsClearAndTheApproachComesBackToTheObject) {
+  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
+  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);
+  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
+  const SearchSpace space = SearchSpace::paper(hand);
+  const Evaluator ev(hand, obj, space);
+  // From above, fingers across the box, 10 mm higher than needed.
+  const Eigen::Isometry3d X_OA = Eigen::Translation3d(0, 0, 0.07) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  const Eigen::Isometry3d X_OB = X_OA * hand.X_BA.inverse();
+  Eigen::VectorXd open(1);
+  open << 0.04;
+  const Standoff s = make_standoff(ev, X_OB, open, 0.02, 0.005);
+  ASSERT_TRUE(s.clear);
+  EXPECT_NEAR(s.distance_m, 0.02, 1e-12);
+  EXPECT_NEAR(s.X_OB.translation().z() - X_OB.translation().z(), 0.02, 1e-9);  // backed off upwards
+  EXPECT_NEAR(s.approach_O.z(), -1.0, 1e-9);
+  // The guarded approach comes back down past the planned pose (the open pads straddle the
+  // box) until the palm touches the box's top, 1 mm short; then the pads close on its faces.
+  const ClosedGrasp g = execute_grasp(ev, s.X_OB, s.dofs, s.approach_O, 0.05);
+  EXPECT_GT(g.approach_m, 0.02);
+  EXPECT_LT(g.approach_m, 0.05);
+  EXPECT_GE(g.contact_links.size(), 3u);  // the palm and both fingers
+  WrenchQualityParams p;
+  p.friction = 1.0;
+  EXPECT_TRUE(wrench_quality(g.contacts, Eigen::Vector3d(0, 0, 0.05), 0.07, p).force_closure);
 }
 
 }  // namespace

@@ -22,6 +22,11 @@ struct ObjectGeometryParams {
   float closest_point_margin_m = 0.12f;
   float sdf_cell_m = 0.003f;
   float sdf_margin_m = 0.03f;
+  /// The collision grid grows by this much where the nearest model point was inferred by the
+  /// completion rather than seen (the hidden side, wrong by up to about a centimetre): the
+  /// search keeps the hand that much further from it, and the guarded approach of an executed
+  /// grasp closes the gap on the real object. 0: the model as it is.
+  float hidden_margin_m = 0.0f;
 };
 
 /// The object in its frame O (table plane z = 0), with the grids built from it. Inferred

@@ -67,6 +67,17 @@ class SignedDistanceGrid {
   /// boundary value, an over-estimate that is always positive there).
   float distance(const Eigen::Vector3f& p) const;
   const GridSpec& spec() const { return spec_; }
+  /// Subtracts offset_m(cell centre) from every sample (set-up only): a positive offset
+  /// grows the obstacle there.
+  template <class F>
+  void offset(F offset_m) {
+    for (int z = 0; z < spec_.dims.z(); ++z)
+      for (int y = 0; y < spec_.dims.y(); ++y)
+        for (int x = 0; x < spec_.dims.x(); ++x) {
+          const Eigen::Vector3i c(x, y, z);
+          sdf_[spec_.linear(c)] -= offset_m(spec_.centre(c));
+        }
+  }
 
  private:
   GridSpec spec_;

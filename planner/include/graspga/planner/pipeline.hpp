@@ -12,31 +12,57 @@
 
 namespace graspga {
 
+/// The planner's defaults (`graspga plan`, `graspga evaluate`), chosen by measuring with
+/// `graspga evaluate` which set-up most often yields grasps that hold on the true object
+/// (docs/holding.md). PlanRequest{} carries the same defaults; PlanRequest::paper() is the
+/// paper's planner.
+namespace defaults {
+constexpr double kClearanceM = 0.003;  ///< QualityParams::collision_clearance_m in the planner
+constexpr const char* kSpace = "auto"; ///< SearchSpace::scaled_to_object
+}  // namespace defaults
+
 struct PlanRequest {
+  /// The paper's planner: its Q minimised by one GA run, pregrasps ranked by Q and closed
+  /// where the search left them (use it with SearchSpace::paper and a 1 mm clearance).
+  static PlanRequest paper() {
+    PlanRequest r;
+    r.objective.kind = ObjectiveKind::kQ;
+    r.rank_by_epsilon = false;
+    r.epsilon_candidates = 20;
+    r.standoff_m = 0;
+    r.restarts = 1;
+    return r;
+  }
   std::string planner = "ga";
   GaParams ga;
   Termination stop;
   std::uint64_t seed = 1;
   int threads = 1;
-  ObjectiveParams objective;
+  ObjectiveParams objective{ObjectiveKind::kClosure};
   std::size_t top = 5;
   double max_q_mm = 100.0;
   /// Rank by the closed grasp's epsilon (then Q) instead of Q; up to `epsilon_candidates`
   /// distinct candidates (the search keeps as many in its best list) are closed and scored.
-  bool rank_by_epsilon = false;
-  std::size_t epsilon_candidates = 20;
+  bool rank_by_epsilon = true;
+  std::size_t epsilon_candidates = 40;
   WrenchQualityParams wrench;
   /// Execution of each pregrasp: 0 closes the hand where the search left it (the paper's
   /// auto-grasp); > 0 backs it off by this much along its approach direction (make_standoff,
   /// keeping `standoff_clearance_m` from the model) and executes the grasp from there (a
   /// guarded approach of up to standoff + `approach_extra_m`, then closing).
-  double standoff_m = 0;
+  double standoff_m = 0.02;
   double standoff_clearance_m = 0.005;
   double approach_extra_m = 0.03;
   /// Independent runs of the optimiser that share the budget (each gets 1/restarts of the
   /// evaluations, generations and seconds; run k > 0 is seeded from seed and k); their best
   /// lists are pooled. More runs: more distinct grasp families among the candidates.
-  int restarts = 1;
+  int restarts = 4;
+  /// With epsilon ranking: the best `robust_candidates` grasps that hold on the model are
+  /// executed again from starts shifted by +-`robust_shift_m` across the approach direction
+  /// (4 trials; a stand-in for a model that is off by that much), and those that hold in more
+  /// trials rank first. 0: off.
+  double robust_shift_m = 0;
+  std::size_t robust_candidates = 10;
   ProgressCallback progress;
 };
 
@@ -47,6 +73,8 @@ struct PlannedGrasp {
   ClosedGrasp closed;
   WrenchQuality quality;
   bool closed_collision_free = false;  ///< FCL, the closed hand against the object and the table
+  int robust_trials = 0, robust_holds = 0;  ///< shifted executions tried / in force closure
+  bool holds() const { return closed_collision_free && quality.force_closure; }
 };
 
 struct PlanOutcome {
