@@ -52,6 +52,8 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
       ->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--hidden-margin", o.hidden_margin_mm, "extra distance kept from the model's inferred (unseen) side, mm")
       ->capture_default_str();
+  cmd->add_option("--closure-opposition", o.closure_opposition_mm, "objective closure: also add this weight (mm) x the "
+                                                                "opposition objective's imbalance")->capture_default_str();
   cmd->add_option("--robust-shift", o.robust_shift_mm, "with epsilon ranking: re-execute the best grasps from starts "
                                                       "shifted this much sideways and prefer those that still hold, mm; 0: off")
       ->capture_default_str();
@@ -161,6 +163,7 @@ int run_evaluate(const EvaluateOptions& o) {
   common.seed = o.seed;
   common.threads = threads;
   common.objective.closure_weight_mm = o.closure_weight_mm;
+  common.objective.closure_opposition_weight_mm = o.closure_opposition_mm;
   common.epsilon_candidates = static_cast<std::size_t>(std::max(1, o.candidates));
   common.top = 1;
   common.standoff_m = 0.001 * o.standoff_mm;
@@ -201,6 +204,8 @@ int run_evaluate(const EvaluateOptions& o) {
     std::vector<double> eps, q, ms;
   };
   std::map<std::pair<std::string, std::string>, Tally> tally;
+  // (hand, config) -> object -> (scenes that hold, scenes)
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::pair<int, int>>> holds_by_object;
 
   for (const auto& hand_name : o.hands) {
     const HandModel hand = load_hand(find_hand(hand_name));
@@ -251,6 +256,8 @@ int run_evaluate(const EvaluateOptions& o) {
           }
           for (const auto& cfg : configs) {
             Tally& t = tally[{hand.name, cfg.name}];
+            auto& per_object = holds_by_object[{hand.name, cfg.name}][obj];
+            ++per_object.second;
             ++t.scenes;
             bool planned = false, model_fc = false;
             double q = 0, ms = 0, potential = -1, model_eps = 0, standoff_mm = 0;
@@ -298,6 +305,7 @@ int run_evaluate(const EvaluateOptions& o) {
             }
             t.planned += planned;
             t.success += v.success();
+            per_object.first += v.success();
             t.fc += v.force_closure;
             t.free += planned && v.pregrasp_collision_free;
             if (planned) {
@@ -327,7 +335,21 @@ int run_evaluate(const EvaluateOptions& o) {
     md << "| " << key.first << " | " << key.second << " | " << t.scenes << " | " << pct(t.success) << " | " << pct(t.fc) << " | "
        << pct(t.free) << " | " << std::setprecision(3) << median(t.eps) << " | " << std::setprecision(1) << std::fixed
        << median(t.q) << " | " << std::setprecision(0) << median(t.ms) << " |\n";
-    std::cout.unsetf(std::ios::fixed);
+    md.unsetf(std::ios::fixed);
+  }
+  // Per object: where the grasps hold and where they do not.
+  md << "\n| hand | objective:ranking |";
+  for (const auto& obj : o.objects) md << " " << obj << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < o.objects.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& [key, objects] : holds_by_object) {
+    md << "| " << key.first << " | " << key.second << " |";
+    for (const auto& obj : o.objects) {
+      const auto it = objects.find(obj);
+      md << " " << (it == objects.end() ? 0 : it->second.first) << "/" << (it == objects.end() ? 0 : it->second.second) << " |";
+    }
+    md << "\n";
   }
   std::ofstream(o.out + "/summary.md") << md.str();
   std::cout << md.str();

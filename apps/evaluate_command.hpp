@@ -27,6 +27,7 @@ struct EvaluateOptions {
   int restarts = PlanRequest{}.restarts;
   double hidden_margin_mm = 0;
   double robust_shift_mm = 0;
+  double closure_opposition_mm = 0;
   std::string out = "out/evaluate";
   bool quiet = false;
   bool pictures = false;

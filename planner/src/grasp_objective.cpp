@@ -18,7 +18,8 @@ struct GraspObjective::Pool {
 
   EvalExtras extras() const {
     EvalExtras x;
-    x.imbalance = objective.kind == ObjectiveKind::kOpposition;
+    x.imbalance = objective.kind == ObjectiveKind::kOpposition ||
+                  (objective.kind == ObjectiveKind::kClosure && objective.closure_opposition_weight_mm > 0);
     x.potential = objective.kind == ObjectiveKind::kClosure;
     return x;
   }
@@ -30,7 +31,10 @@ struct GraspObjective::Pool {
     c.penetration_mm = e.penetration_mm;
     double f = e.q_mm;
     if (objective.kind == ObjectiveKind::kOpposition) f += objective.opposition_weight_mm * e.imbalance;
-    if (objective.kind == ObjectiveKind::kClosure) f -= objective.closure_weight_mm * std::max(0.0, e.potential_epsilon);
+    if (objective.kind == ObjectiveKind::kClosure) {
+      f -= objective.closure_weight_mm * std::max(0.0, e.potential_epsilon);
+      if (objective.closure_opposition_weight_mm > 0) f += objective.closure_opposition_weight_mm * e.imbalance;
+    }
     c.fitness = e.collides ? f + penalty.offset_mm + penalty.per_mm * e.penetration_mm : f;
   }
   std::vector<EvalWorkspace> ws;  // one per thread, index 0 = the caller

@@ -1,7 +1,10 @@
 // `graspga plan` end to end, as a user runs it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "graspga/perception/camera.hpp"
@@ -156,7 +159,7 @@ TEST(Plan, NoPregraspSaysWhyWithItsOwnExitCode) {
 TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   const std::string out = test::temp_dir("evaluate");
   const Result r = graspga("evaluate --objects glass,toothpaste --poses 1 --views 1 --evaluations 20000 "
-                           "--configs q:q,opposition:epsilon -q --out " + out);
+                           "--configs paper,opposition:epsilon --pictures -q --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream csv(out + "/results.csv");
   int lines = 0;
@@ -164,20 +167,93 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   EXPECT_EQ(lines, 1 + 2 * 2);  // header + objects x configs
   EXPECT_NE(r.out.find("opposition:epsilon"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/summary.md"));
+  int pictures = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out + "/pictures")) pictures += e.path().extension() == ".png";
+  EXPECT_EQ(pictures, 4);
   EXPECT_EQ(graspga("evaluate --configs q:beauty --out " + out).code, 2);
+  EXPECT_EQ(graspga("evaluate --configs sideways --out " + out).code, 2);
 }
 
-TEST(Plan, OppositionObjectiveAndEpsilonRanking) {
-  const std::string out = test::temp_dir("plan_opp");
-  ASSERT_EQ(graspga("plan " + sample() + " --objective opposition --rank-by epsilon -q --out " + out).code, 0);
+/// Scenes where the default planner's top grasp holds on the ground truth (collision-free
+/// start, force closure after the executed grasp), per configuration, from results.csv.
+std::map<std::string, int> holds_per_config(const std::string& csv_path) {
+  std::ifstream csv(csv_path);
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> names;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
+  auto col = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  const auto cfg = col("config"), freec = col("gt_pregrasp_collision_free"), fc = col("gt_force_closure");
+  std::map<std::string, int> out;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) f.push_back(line);
+    out[f[static_cast<std::size_t>(cfg)]] += f[static_cast<std::size_t>(freec)] == "1" && f[static_cast<std::size_t>(fc)] == "1";
+  }
+  return out;
+}
+
+TEST(Evaluate, TheDefaultPlannerHoldsFarMoreOftenThanThePapers) {
+  // 8 scenes (4 objects, 2 views) planned with the default budget: the paper's planner and
+  // the default one (closure objective, executed grasps ranked by epsilon), judged on the truth.
+  const std::string out = test::temp_dir("evaluate_fc");
+  const Result r = graspga("evaluate --objects glass,bottle,mustard,gelatin --poses 1 --views 2 "
+                           "--configs paper,closure:epsilon -q --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto holds = holds_per_config(out + "/results.csv");
+  RecordProperty("paper_holds", holds.at("paper"));
+  RecordProperty("default_holds", holds.at("closure:epsilon"));
+  EXPECT_GE(holds.at("closure:epsilon"), 6) << "of 8";
+  EXPECT_GE(holds.at("closure:epsilon"), holds.at("paper") + 4);
+}
+
+TEST(Plan, DefaultsRankExecutedGraspsThatHoldFirst) {
+  const std::string out = test::temp_dir("plan_default");
+  ASSERT_EQ(graspga("plan " + sample() + " -q --out " + out).code, 0);
   const auto j = load(out + "/grasps.json");
-  EXPECT_EQ(j["planner"]["objective"], "opposition");
+  EXPECT_EQ(j["planner"]["objective"], "closure");
+  EXPECT_EQ(j["planner"]["rank_by"], "epsilon");
   const auto& p = j["pregrasps"];
-  // Ranked by the closed grasp's epsilon; closed grasps that collide (FCL) come last.
-  auto eps = [&](std::size_t k) {
-    return p[k]["closed_grasp"]["collision_free"].get<bool>() ? p[k]["closed_grasp"]["epsilon"].get<double>() : -1.0;
+  ASSERT_GE(p.size(), 1u);
+  // The best grasp holds on the model; grasps that hold come before those that do not.
+  auto holds = [&](std::size_t k) {
+    return p[k]["closed_grasp"]["collision_free"].get<bool>() && p[k]["closed_grasp"]["force_closure"].get<bool>();
   };
-  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_GE(eps(k - 1), eps(k));
+  EXPECT_TRUE(holds(0));
+  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_GE(holds(k - 1), holds(k));
+  // The execution: a start backed off along the approach direction, clear of the model, and
+  // the closed grasp's pose after the guarded approach, further along that direction.
+  const auto& e = p[0]["execution"];
+  EXPECT_GE(e["standoff_m"].get<double>(), 0.0);
+  EXPECT_LE(e["standoff_m"].get<double>(), 0.02 + 1e-12);
+  EXPECT_LE(e["approach_travelled_m"].get<double>(), e["approach_max_m"].get<double>() + 1e-9);
+  const auto& a = e["approach_direction_object"];
+  const auto& s0 = e["start_pose_object"]["position_m"];
+  const auto& s1 = p[0]["closed_grasp"]["pose_object"]["position_m"];
+  double along = 0;
+  for (int i = 0; i < 3; ++i) along += (s1[i].get<double>() - s0[i].get<double>()) * a[i].get<double>();
+  EXPECT_NEAR(along, e["approach_travelled_m"].get<double>(), 1e-6);
+}
+
+TEST(Plan, PaperPresetAndOtherObjectives) {
+  const std::string out = test::temp_dir("plan_paper");
+  ASSERT_EQ(graspga("plan " + sample() + " --paper -q --out " + out).code, 0);
+  auto j = load(out + "/grasps.json");
+  EXPECT_EQ(j["planner"]["objective"], "q");
+  EXPECT_EQ(j["planner"]["rank_by"], "q");
+  EXPECT_EQ(j["planner"]["space"], "paper");
+  EXPECT_EQ(j["planner"]["restarts"], 1);
+  EXPECT_EQ(j["planner"]["standoff_m"].get<double>(), 0.0);
+  // Ranked by Q, and closed where the search left it (no approach).
+  const auto& p = j["pregrasps"];
+  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_LE(p[k - 1]["q_mm"].get<double>(), p[k]["q_mm"].get<double>());
+  for (const auto& g : p) EXPECT_EQ(g["execution"]["approach_travelled_m"].get<double>(), 0.0);
+  // An explicit option still wins over the preset.
+  ASSERT_EQ(graspga("plan " + sample() + " --paper --objective opposition --evaluations 20000 -q --out " + out).code, 0);
+  j = load(out + "/grasps.json");
+  EXPECT_EQ(j["planner"]["objective"], "opposition");
+  EXPECT_EQ(j["planner"]["space"], "paper");
+  EXPECT_EQ(graspga("plan " + sample() + " --objective beauty --out " + out).code, 2);
 }
 
 TEST(Plan, RealMugRecording) {

@@ -7,6 +7,7 @@
 #include <new>
 
 #include "graspga/planner/evaluator.hpp"
+#include "graspga/planner/grasp_objective.hpp"
 #include "graspga/scenegen/scenegen.hpp"
 
 namespace {
@@ -50,10 +51,24 @@ TEST(HotPath, EvaluateDoesNotAllocate) {
       genes[2] = std::abs(genes[2]) * 0.4;
       all.push_back(genes);
     }
+    // And the best candidates of a short search: near the object, collision-free.
+    {
+      GraspObjective objective(ev, 1);
+      Termination stop;
+      stop.max_evaluations = 5000;
+      const OptimizerResult r = make_optimizer("ga", GaParams{})->run(objective, stop, 3);
+      for (const auto& c : r.best_list) all.push_back(c.genes);
+    }
     const long before = g_allocations.load();
     double sink = 0;
     for (const auto& g : all) sink += ev.evaluate(g.data(), ws).q_mm;
+    // With the extra measures of the opposition and closure objectives too.
+    EvalExtras extras;
+    extras.imbalance = extras.potential = true;
+    int potentials = 0;
+    for (const auto& g : all) potentials += ev.evaluate(g.data(), ws, extras).potential_epsilon > -1;
     EXPECT_EQ(g_allocations.load() - before, 0) << name;
+    EXPECT_GT(potentials, 0) << name << ": some candidates have near contacts";
     EXPECT_GT(sink, 0);
   }
 }

@@ -31,6 +31,8 @@ struct ObjectiveParams {
   ObjectiveKind kind = ObjectiveKind::kQ;
   double opposition_weight_mm = 25.0;
   double closure_weight_mm = 200.0;
+  /// kClosure may also carry the opposition term (this weight x imbalance); 0: not.
+  double closure_opposition_weight_mm = 0.0;
 };
 /// "q", "opposition" or "closure". @throws Error(kUsage).
 ObjectiveKind parse_objective(const std::string& name);
