@@ -3,6 +3,8 @@
 // Run: build/bin/bench_evaluation --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include <map>
 #include <memory>
 #include <random>
@@ -70,17 +72,41 @@ Problem& problem(const std::string& hand, int points, bool near) {
   return p;
 }
 
-void evaluate(benchmark::State& state, const std::string& hand, bool near) {
+void evaluate_with(benchmark::State& state, const std::string& hand, bool near, EvalExtras extras) {
   Problem& p = problem(hand, static_cast<int>(state.range(0)), near);
   EvalWorkspace ws = p.ev->make_workspace();
   std::size_t k = 0, colliding = 0;
   for (auto _ : state) {
-    const Evaluation e = p.ev->evaluate(p.genes[k++ & 4095].data(), ws);
+    const Evaluation e = p.ev->evaluate(p.genes[k++ & 4095].data(), ws, extras);
     colliding += e.collides;
     benchmark::DoNotOptimize(e.q_mm);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
   state.counters["colliding_fraction"] = static_cast<double>(colliding) / static_cast<double>(state.iterations());
+}
+
+void evaluate(benchmark::State& state, const std::string& hand, bool near) { evaluate_with(state, hand, near, {}); }
+
+/// The closure objective's evaluation: Q, collision and the potential epsilon (the last only
+/// for candidates that do not collide).
+void evaluate_closure(benchmark::State& state, const std::string& hand, bool near) {
+  EvalExtras x;
+  x.potential = true;
+  evaluate_with(state, hand, near, x);
+}
+
+/// The potential epsilon alone: `range(0)` contacts spread over a sphere (in closure).
+void potential_epsilon(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<PotentialContact> c(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {  // a spiral over the sphere
+    const double z = 1 - (2.0 * i + 1) / n, r = std::sqrt(1 - z * z), a = 2.4 * i;
+    c[static_cast<std::size_t>(i)].r = Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z);
+    c[static_cast<std::size_t>(i)].f = -c[static_cast<std::size_t>(i)].r;
+    c[static_cast<std::size_t>(i)].w = 0.5 + 0.5 * (i % 2);
+  }
+  const PotentialWrenchSpace pws(1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(pws.epsilon(c.data(), n));
 }
 
 void build_grids(benchmark::State& state) {
@@ -93,6 +119,8 @@ void build_grids(benchmark::State& state) {
 
 BENCHMARK_CAPTURE(evaluate, barrett_near, std::string("barrett"), true)->Arg(5000)->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(evaluate, barrett_uniform, std::string("barrett"), false)->Arg(5000);
+BENCHMARK_CAPTURE(evaluate_closure, barrett_near, std::string("barrett"), true)->Arg(5000);
+BENCHMARK(potential_epsilon)->Arg(4)->Arg(8)->Arg(19);
 BENCHMARK_CAPTURE(evaluate, human_near, std::string("human"), true)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, human_uniform, std::string("human"), false)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, parallel_near, std::string("parallel"), true)->Arg(5000);

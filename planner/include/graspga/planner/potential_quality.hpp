@@ -17,7 +17,7 @@
 /// origin's distance to the hull otherwise. Here the minimum is taken over a fixed set of 72
 /// directions (the 12 axes and the 60 diagonals e_a +- e_b, normalised), so the value is an
 /// upper bound of the true one; contacts all pushing into one half-space along an axis are
-/// caught exactly (that axis is in the set). No allocation; about 1 us for 8 contacts.
+/// caught exactly (that axis is in the set). No allocation; 1.3 us for 8 contacts (bench_evaluation).
 #include <Eigen/Core>
 #include <vector>
 
