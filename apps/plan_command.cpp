@@ -355,9 +355,9 @@ int run_plan(PlanOptions& o) {
     if (!plan.grasps.empty()) {
       const PlannedGrasp& g = plan.grasps[0];
       HandState st = make_state(hand);
-      forward_kinematics(hand, X_CO * g.pregrasp.X_OB, g.pregrasp.dofs, st);
+      forward_kinematics(hand, X_CO * g.start.X_OB, g.start.dofs, st);  // where the execution starts
       add(hand_mesh(hand, st), {240, 150, 40});
-      forward_kinematics(hand, X_CO * g.pregrasp.X_OB, g.closed.dofs, st);
+      forward_kinematics(hand, X_CO * g.closed.X_OB, g.closed.dofs, st);  // the executed grasp
       add(hand_mesh(hand, st), {60, 200, 90});
     }
     save_ply(out_path("scene.ply"), all);
@@ -396,7 +396,10 @@ int run_plan(PlanOptions& o) {
               << std::setprecision(2) << result.seconds << " s (" << threads << " threads, seed " << o.seed << "), "
               << to_string(result.status) << "\n"
               << "best pregrasp: Q = " << best.q_mm << " mm (mean over " << hand.contacts.size()
-              << " contacts); closed grasp: " << c.closed.contacts.size() << " contacts, "
+              << " contacts)\n"
+              << "executed on the model: start " << std::setprecision(0) << 1000 * c.start.distance_m
+              << " mm back, approach " << 1000 * c.closed.approach_m << " mm, closed: " << c.closed.contacts.size()
+              << " contacts, " << std::setprecision(3)
               << (c.quality.force_closure ? "force closure, epsilon " + std::to_string(c.quality.epsilon) : std::string("no force closure"))
               << "\n" << plan.grasps.size() << " pregrasp(s) written to " << (fs::path(o.out) / "grasps.json").string() << " in "
               << static_cast<int>(ms(t0, t7)) << " ms\n";
