@@ -61,6 +61,8 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                                                  "searching and closing, mm")->capture_default_str();
   cmd->add_option("--out", o.out, "output folder: results.csv and summary.md")->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "print only the summary");
+  cmd->add_flag("--oracle", o.oracle, "plan on the true mesh instead of the perceived model: what a perfect perception "
+                                      "would give (the gap to a normal run is what perception costs)");
   cmd->add_flag("--pictures", o.pictures, "also write OUT/pictures/*.png per scene and configuration: the pregrasp and the "
                                           "hand closed on the true object (orange), the true object (blue) and the model "
                                           "(grey, left panel)");
@@ -254,6 +256,18 @@ int run_evaluate(const EvaluateOptions& o) {
             observed_p50_mm = quantile(distances_to_mesh(seen, truth), 0.5);
             model_p90_mm = quantile(distances_to_mesh(pts, truth), 0.9);
           }
+          // --oracle: plan on the truth itself, in a frame T where the true table is z = 0.
+          TriangleMesh truth_T;
+          ObjectGeometry oracle;
+          if (o.oracle && segmented) {
+            const Eigen::Vector3d n = table_O.head<3>().normalized();
+            Eigen::Isometry3f X_TO = Eigen::Isometry3f::Identity();
+            X_TO.linear() = Eigen::Quaternionf::FromTwoVectors(n.cast<float>(), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+            X_TO.translation() = Eigen::Vector3f(0, 0, static_cast<float>(table_O[3] / table_O.head<3>().norm()));
+            truth_T = truth;
+            truth_T.transform(X_TO);
+            oracle = make_object_geometry(sample_surface(truth_T, 3000, 11), truth_T);
+          }
           for (const auto& cfg : configs) {
             Tally& t = tally[{hand.name, cfg.name}];
             auto& per_object = holds_by_object[{hand.name, cfg.name}][obj];
@@ -267,7 +281,7 @@ int run_evaluate(const EvaluateOptions& o) {
             if (segmented) {
               ObjectGeometryParams gp;
               gp.hidden_margin_m = static_cast<float>(cfg.hidden_margin_m);
-              const ObjectGeometry geometry = make_object_geometry(model, gp);
+              const ObjectGeometry geometry = o.oracle ? oracle : make_object_geometry(model, gp);
               const SearchSpace space =
                   cfg.space == "auto" ? SearchSpace::scaled_to_object(hand, geometry.extent_O_m) : SearchSpace::paper(hand);
               QualityParams qp;
@@ -292,14 +306,18 @@ int run_evaluate(const EvaluateOptions& o) {
                 potential = ev.evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
                 WrenchQualityParams wq;
                 wq.friction = o.friction;
-                v = judge_on_ground_truth(hand, space, best, truth, table_O, wq);
+                v = o.oracle ? judge_on_ground_truth(hand, space, best, truth_T, Eigen::Vector4d(0, 0, 1, 0), wq)
+                             : judge_on_ground_truth(hand, space, best, truth, table_O, wq);
                 if (o.pictures) {
                   TriangleMesh model_O = model.mesh_C;
                   model_O.transform(X_OC);
                   std::string name = hand.name + "_" + cfg.name + "_" + obj + "_p" + std::to_string(pose) + "_v" +
                                      std::to_string(view) + (v.success() ? "_holds" : "_fails") + ".png";
                   std::replace(name.begin(), name.end(), ':', '-');
-                  save_scene_picture(o.out + "/pictures/" + name, hand, best, v, model_O, truth);
+                  if (o.oracle)
+                    save_scene_picture(o.out + "/pictures/" + name, hand, best, v, truth_T, truth_T);
+                  else
+                    save_scene_picture(o.out + "/pictures/" + name, hand, best, v, model_O, truth);
                 }
               }
             }

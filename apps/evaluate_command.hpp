@@ -31,6 +31,7 @@ struct EvaluateOptions {
   std::string out = "out/evaluate";
   bool quiet = false;
   bool pictures = false;
+  bool oracle = false;
 };
 
 void add_evaluate_command(CLI::App& app, EvaluateOptions& o);
