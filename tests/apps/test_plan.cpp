@@ -170,6 +170,11 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   int pictures = 0;
   for (const auto& e : std::filesystem::directory_iterator(out + "/pictures")) pictures += e.path().extension() == ".png";
   EXPECT_EQ(pictures, 4);
+  // Planned on the truth itself (--oracle), a glass holds with the default planner.
+  const std::string oracle = test::temp_dir("evaluate_oracle");
+  const Result ro = graspga("evaluate --objects glass --poses 1 --views 1 --configs closure:epsilon --oracle -q --out " + oracle);
+  ASSERT_EQ(ro.code, 0) << ro.out;
+  EXPECT_NE(ro.out.find("| 1/1 |"), std::string::npos) << ro.out;
   EXPECT_EQ(graspga("evaluate --configs q:beauty --out " + out).code, 2);
   EXPECT_EQ(graspga("evaluate --configs sideways --out " + out).code, 2);
 }
