@@ -80,34 +80,6 @@ TriangleMesh object_mesh(const std::string& name, const std::string& ycb) {
   return scenegen::make_sample_object(name);
 }
 
-/// One picture: the objects and the hand rendered with the generator's z-buffer from a fixed
-/// view of the object frame O (table z = 0).
-RgbImage render_panel(const std::vector<scenegen::SceneObject>& objects, double height_m) {
-  scenegen::SceneSpec spec;
-  spec.floor_and_wall = false;
-  spec.sensor.enabled = false;
-  spec.K.fx = spec.K.fy = 500;
-  spec.K.cx = 199.5;
-  spec.K.cy = 149.5;
-  spec.K.width = 400;
-  spec.K.height = 300;
-  spec.table_size_m = {0.5f, 0.5f};
-  spec.objects = objects;
-  const Eigen::Vector3f target(0, 0, 0.5f * static_cast<float>(height_m));
-  const Eigen::Vector3f eye = target + 0.7f * Eigen::Vector3f(-0.6f, -0.55f, 0.58f).normalized();
-  const Eigen::Vector3f z = (target - eye).normalized();
-  const Eigen::Vector3f x = z.cross(Eigen::Vector3f::UnitZ()).normalized();
-  spec.X_WC.linear().col(0) = x;
-  spec.X_WC.linear().col(1) = z.cross(x);
-  spec.X_WC.linear().col(2) = z;
-  spec.X_WC.translation() = eye;
-  const scenegen::Rendering r = scenegen::render(spec);
-  RgbImage img = r.rgb;
-  for (std::size_t i = 0; i < img.pixels.size(); ++i)
-    if (r.labels[i] == 0) img.pixels[i] = {255, 255, 255};
-  return img;
-}
-
 /// Left: the pregrasp with the model (grey) and the truth (blue); right: the hand closed on
 /// the truth. Both in the model's object frame O.
 void save_scene_picture(const std::string& path, const HandModel& hand, const PlannedGrasp& p,
@@ -125,9 +97,12 @@ void save_scene_picture(const std::string& path, const HandModel& hand, const Pl
   scenegen::SceneObject model{"model", model_O, Eigen::Isometry3f::Identity(), {170, 170, 170}};
   float top = 0;
   for (const auto& v : truth_O.vertices) top = std::max(top, v.z());
-  const RgbImage a = render_panel({model, truth, hand_object(p.start.X_OB, p.start.dofs)}, top);
-  const RgbImage b = render_panel({truth, v.closed_dofs.size() ? hand_object(v.closed_X_OB, v.closed_dofs)
-                                                              : hand_object(p.start.X_OB, p.start.dofs)}, top);
+  const Eigen::Vector3f target(0, 0, 0.5f * top);
+  const CameraIntrinsics K = scenegen::centred_intrinsics(400, 300, 500);
+  const RgbImage a = scenegen::render_still({model, truth, hand_object(p.start.X_OB, p.start.dofs)}, target, 0.7f, K, 0.5f);
+  const RgbImage b = scenegen::render_still(
+      {truth, v.closed_dofs.size() ? hand_object(v.closed_X_OB, v.closed_dofs) : hand_object(p.start.X_OB, p.start.dofs)},
+      target, 0.7f, K, 0.5f);
   RgbImage out;
   out.width = a.width + b.width;
   out.height = a.height;
@@ -260,12 +235,8 @@ int run_evaluate(const EvaluateOptions& o) {
           TriangleMesh truth_T;
           ObjectGeometry oracle;
           if (o.oracle && segmented) {
-            const Eigen::Vector3d n = table_O.head<3>().normalized();
-            Eigen::Isometry3f X_TO = Eigen::Isometry3f::Identity();
-            X_TO.linear() = Eigen::Quaternionf::FromTwoVectors(n.cast<float>(), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-            X_TO.translation() = Eigen::Vector3f(0, 0, static_cast<float>(table_O[3] / table_O.head<3>().norm()));
             truth_T = truth;
-            truth_T.transform(X_TO);
+            truth_T.transform(table_frame(table_O).cast<float>());
             oracle = make_object_geometry(sample_surface(truth_T, 3000, 11), truth_T);
           }
           for (const auto& cfg : configs) {

@@ -68,40 +68,22 @@ void render_pregrasp(const std::string& path, const HandModel& hand, const Objec
   Eigen::VectorXd dofs;
   eigengrasps_to_dofs(hand, a, dofs);
   forward_kinematics(hand, space.base_pose(hand, best.genes.data()), dofs, st);
-  scenegen::SceneSpec spec;
-  spec.floor_and_wall = false;
-  spec.sensor.enabled = false;
-  spec.K.fx = spec.K.fy = 700;
-  spec.K.cx = 319.5;
-  spec.K.cy = 239.5;
-  spec.K.width = 640;
-  spec.K.height = 480;
-  spec.table_size_m = {0.6f, 0.6f};
   scenegen::SceneObject obj;
   obj.name = "object";
   obj.mesh_O = oc.geometry.mesh_O;
   obj.color = {150, 190, 220};
-  spec.objects.push_back(obj);
   scenegen::SceneObject handobj;
   handobj.name = "hand";
   handobj.color = {230, 150, 60};
   handobj.mesh_O = hand_mesh(hand, st);
-  spec.objects.push_back(handobj);
   const Eigen::Vector3f target(0, 0, 0.5f * static_cast<float>(oc.geometry.extent_O_m.z()));
-  const Eigen::Vector3f eye = target + 0.75f * Eigen::Vector3f(-0.6f, -0.55f, 0.58f).normalized();
-  const Eigen::Vector3f z = (target - eye).normalized();
-  const Eigen::Vector3f x = z.cross(Eigen::Vector3f::UnitZ()).normalized();
-  spec.X_WC.linear().col(0) = x;
-  spec.X_WC.linear().col(1) = z.cross(x);
-  spec.X_WC.linear().col(2) = z;
-  spec.X_WC.translation() = eye;
-  const scenegen::Rendering r = scenegen::render(spec);
-  cv::Mat img(r.rgb.height, r.rgb.width, CV_8UC3);
-  for (int v = 0; v < r.rgb.height; ++v)
-    for (int u = 0; u < r.rgb.width; ++u) {
-      const auto& p = r.rgb.pixels[static_cast<std::size_t>(v) * r.rgb.width + u];
-      img.at<cv::Vec3b>(v, u) = r.labels[static_cast<std::size_t>(v) * r.rgb.width + u] == 0 ? cv::Vec3b(255, 255, 255)
-                                                                                             : cv::Vec3b(p[2], p[1], p[0]);
+  const RgbImage still =
+      scenegen::render_still({obj, handobj}, target, 0.75f, scenegen::centred_intrinsics(640, 480, 700), 0.6f);
+  cv::Mat img(still.height, still.width, CV_8UC3);
+  for (int v = 0; v < still.height; ++v)
+    for (int u = 0; u < still.width; ++u) {
+      const auto& p = still.pixels[static_cast<std::size_t>(v) * still.width + u];
+      img.at<cv::Vec3b>(v, u) = cv::Vec3b(p[2], p[1], p[0]);
     }
   char buf[96];
   std::snprintf(buf, sizeof buf, "%s  Q = %.2f mm (mean of %zu contacts)", hand.name.c_str(), best.q_mm, hand.contacts.size());

@@ -215,7 +215,6 @@ Standoff make_standoff(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
       const Evaluation ce = ev.collision(ws, clearance_m, table_clearance);
       if (!ce.collides) {
         out.distance_m = s;
-        out.opened_rad = open;
         out.clear = true;
         return out;
       }

@@ -112,8 +112,7 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
         for (const Eigen::Vector3d& d : {e1, Eigen::Vector3d(-e1), e2, Eigen::Vector3d(-e2)}) {
           Eigen::Isometry3d X = g.start.X_OB;
           X.translation() += req.robust_shift_m * d;
-          const ClosedGrasp c = g.approach_max_m > 0 ? execute_grasp(ev, X, g.start.dofs, a, g.approach_max_m)
-                                                     : close_hand(ev, X, g.start.dofs);
+          const ClosedGrasp c = execute_grasp(ev, X, g.start.dofs, a, g.approach_max_m);
           ++g.robust_trials;
           g.robust_holds += wrench_quality(c.contacts, ev.object().centre_O, radius, req.wrench).force_closure;
         }
@@ -131,14 +130,18 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   return out;
 }
 
+Eigen::Isometry3d table_frame(const Eigen::Vector4d& plane_O) {
+  const Eigen::Vector3d n = plane_O.head<3>().normalized();
+  Eigen::Isometry3d X_TO = Eigen::Isometry3d::Identity();
+  X_TO.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_TO.translation() = Eigen::Vector3d(0, 0, plane_O[3] / plane_O.head<3>().norm());
+  return X_TO;
+}
+
 GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const PlannedGrasp& p,
                                          const TriangleMesh& mesh_O, const Eigen::Vector4d& table_O,
                                          const WrenchQualityParams& wrench) {
-  // A frame T in which the true table is z = 0 (the checkers' and the closing's convention).
-  const Eigen::Vector3d n = table_O.head<3>().normalized();
-  Eigen::Isometry3d X_TO = Eigen::Isometry3d::Identity();
-  X_TO.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X_TO.translation() = Eigen::Vector3d(0, 0, table_O[3] / table_O.head<3>().norm());
+  const Eigen::Isometry3d X_TO = table_frame(table_O);
   TriangleMesh mesh_T = mesh_O;
   mesh_T.transform(X_TO.cast<float>());
   const ObjectGeometry truth = make_object_geometry(sample_surface(mesh_T, 6000, 5), mesh_T);
@@ -150,9 +153,7 @@ GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpac
   const CollisionReport hit = CollisionChecker(hand, mesh_T).check(st);
   v.pregrasp_collision_free = !hit.any();
   v.pregrasp_collision = hit.object && hit.table ? "object+table" : hit.object ? "object" : hit.table ? "table" : "";
-  const ClosedGrasp g = p.approach_max_m > 0 ? execute_grasp(ev, X_TB, p.start.dofs, X_TO.linear() * p.start.approach_O,
-                                                           p.approach_max_m)
-                                             : close_hand(ev, X_TB, p.start.dofs);
+  const ClosedGrasp g = execute_grasp(ev, X_TB, p.start.dofs, X_TO.linear() * p.start.approach_O, p.approach_max_m);
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& q : mesh_T.vertices) centre += q.cast<double>();
   centre /= static_cast<double>(std::max<std::size_t>(1, mesh_T.vertices.size()));

@@ -300,4 +300,36 @@ void write_scene(const std::string& dir, const SceneSpec& spec, const Rendering&
   std::ofstream(dir + "/scene.json") << j.dump(2) << '\n';
 }
 
+CameraIntrinsics centred_intrinsics(int width, int height, double f) {
+  CameraIntrinsics K;
+  K.fx = K.fy = f;
+  K.cx = 0.5 * (width - 1);
+  K.cy = 0.5 * (height - 1);
+  K.width = width;
+  K.height = height;
+  return K;
+}
+
+RgbImage render_still(const std::vector<SceneObject>& objects, const Eigen::Vector3f& target, float distance_m,
+                      const CameraIntrinsics& K, float table_m) {
+  SceneSpec spec;
+  spec.floor_and_wall = false;
+  spec.sensor.enabled = false;
+  spec.K = K;
+  spec.table_size_m = {table_m, table_m};
+  spec.objects = objects;
+  const Eigen::Vector3f eye = target + distance_m * Eigen::Vector3f(-0.6f, -0.55f, 0.58f).normalized();
+  const Eigen::Vector3f z = (target - eye).normalized();
+  const Eigen::Vector3f x = z.cross(Eigen::Vector3f::UnitZ()).normalized();
+  spec.X_WC.linear().col(0) = x;
+  spec.X_WC.linear().col(1) = z.cross(x);
+  spec.X_WC.linear().col(2) = z;
+  spec.X_WC.translation() = eye;
+  const Rendering r = render(spec);
+  RgbImage img = r.rgb;
+  for (std::size_t i = 0; i < img.pixels.size(); ++i)
+    if (r.labels[i] == 0) img.pixels[i] = {255, 255, 255};
+  return img;
+}
+
 }  // namespace graspga::scenegen

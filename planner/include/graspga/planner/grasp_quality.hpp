@@ -64,7 +64,6 @@ struct Standoff {
   Eigen::VectorXd dofs;
   Eigen::Vector3d approach_O = Eigen::Vector3d::UnitZ();  ///< unit direction of the guarded approach, in O
   double distance_m = 0;  ///< how far it was backed off (against approach_O)
-  double opened_rad = 0;  ///< how far the closing DOFs were opened (rad, or m / 20 for prismatic ones)
   bool clear = false;     ///< no link within the requested clearance of the object or the table
 };
 /// Backs the hand off by `distance_m` against its approach direction (its downward part
@@ -77,7 +76,8 @@ Standoff make_standoff(const Evaluator& evaluator, const Eigen::Isometry3d& X_OB
 
 /// Executes a grasp from a standoff: a guarded move along `direction_O` in 1 mm steps, up
 /// to `max_approach_m`, that stops before the first step on which any link would touch the
-/// object or the table (as close_hand's touch); then close_hand from there.
+/// object or the table (as close_hand's touch); then close_hand from there. With
+/// `max_approach_m` 0 it is close_hand where the hand is.
 ClosedGrasp execute_grasp(const Evaluator& evaluator, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs,
                           const Eigen::Vector3d& direction_O, double max_approach_m);
 

@@ -102,6 +102,10 @@ struct GroundTruthVerdict {
 
 /// @param true_mesh_O the true object mesh in the model's object frame O;
 /// @param true_table_O the true table plane in O (n . p + d = 0, n up).
+/// X_TO: a frame T in which the plane n . p + d = 0 given in O (n up) is z = 0, with T's z
+/// along n (the checkers' and the closing's convention for the table).
+Eigen::Isometry3d table_frame(const Eigen::Vector4d& plane_O);
+
 /// The grasp is executed on the truth as planned: from `grasp.start` (collision-checked), a
 /// guarded approach of up to `grasp.approach_max_m`, then closing.
 GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const PlannedGrasp& grasp,

@@ -85,6 +85,14 @@ SceneSpec make_tabletop_scene(const std::vector<std::pair<std::string, TriangleM
 
 Rendering render(const SceneSpec& spec);
 
+/// A picture (no sensor effects, white background) of `objects` given in a frame whose z = 0
+/// is the table, on a square table of side `table_m`, seen by `K` from `distance_m` away along
+/// a fixed oblique direction (front left, 35 degrees up) towards `target`. For figures.
+RgbImage render_still(const std::vector<SceneObject>& objects, const Eigen::Vector3f& target, float distance_m,
+                      const CameraIntrinsics& K, float table_m);
+/// Pinhole intrinsics of a width x height image with focal length f (pixels), centred.
+CameraIntrinsics centred_intrinsics(int width, int height, double f);
+
 /// Writes depth.png (16-bit mm), rgb.png, camera_info.yaml, labels.png, cloud.pcd
 /// (organized, from the noisy depth), object_K.obj (ground truth, camera frame) and
 /// scene.json (poses, names) into `dir` (created). `with_pcd` false skips cloud.pcd.
