@@ -156,13 +156,14 @@ Evaluation Evaluator::evaluate(const double* genes, EvalWorkspace& ws, EvalExtra
   for (int i = 0; i < b; ++i) ws.amplitudes[i] = genes[6 + i];
   eigengrasps_to_dofs(hand_, ws.amplitudes, ws.dofs);
   forward_kinematics(hand_, space_.base_pose(hand_, genes), ws.dofs, ws.hand);
-  double imbalance = 2;
-  const double q = contact_quality(ws, extras.imbalance ? &imbalance : nullptr, extras.potential);
   Evaluation e = collision(ws);
-  e.q_mm = q;
+  // A colliding hand's fitness is its penalty: its potential wrench space would not be used,
+  // so it is neither gathered nor computed.
+  const bool potential = extras.potential && !e.collides;
+  double imbalance = 2;
+  e.q_mm = contact_quality(ws, extras.imbalance ? &imbalance : nullptr, potential);
   e.imbalance = imbalance;
-  // A colliding hand's fitness is its penalty: its wrench space would not be used.
-  if (extras.potential && !e.collides) e.potential_epsilon = potential_.epsilon(ws.potential.data(), ws.potential_count);
+  if (potential) e.potential_epsilon = potential_.epsilon(ws.potential.data(), ws.potential_count);
   return e;
 }
 
