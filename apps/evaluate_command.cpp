@@ -84,9 +84,12 @@ TriangleMesh object_mesh(const std::string& name, const std::string& ycb) {
 /// the truth. Both in the model's object frame O.
 void save_scene_picture(const std::string& path, const HandModel& hand, const PlannedGrasp& p,
                         const GroundTruthVerdict& v, const TriangleMesh& model_O, const TriangleMesh& truth_O) {
-  auto hand_object = [&](const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs) {
+  auto hand_object = [&](const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs, bool joints) {
     HandState st = make_state(hand);
-    forward_kinematics(hand, X_OB, dofs, st);
+    if (joints)
+      forward_kinematics_joints(hand, X_OB, dofs, st);
+    else
+      forward_kinematics(hand, X_OB, dofs, st);
     scenegen::SceneObject h;
     h.name = "hand";
     h.color = {230, 150, 60};
@@ -99,9 +102,9 @@ void save_scene_picture(const std::string& path, const HandModel& hand, const Pl
   for (const auto& v : truth_O.vertices) top = std::max(top, v.z());
   const Eigen::Vector3f target(0, 0, 0.5f * top);
   const CameraIntrinsics K = scenegen::centred_intrinsics(400, 300, 500);
-  const RgbImage a = scenegen::render_still({model, truth, hand_object(p.start.X_OB, p.start.dofs)}, target, 0.7f, K, 0.5f);
+  const RgbImage a = scenegen::render_still({model, truth, hand_object(p.start.X_OB, p.start.dofs, false)}, target, 0.7f, K, 0.5f);
   const RgbImage b = scenegen::render_still(
-      {truth, v.closed_dofs.size() ? hand_object(v.closed_X_OB, v.closed_dofs) : hand_object(p.start.X_OB, p.start.dofs)},
+      {truth, v.closed_joints.size() ? hand_object(v.closed_X_OB, v.closed_joints, true) : hand_object(p.start.X_OB, p.start.dofs, false)},
       target, 0.7f, K, 0.5f);
   RgbImage out;
   out.width = a.width + b.width;

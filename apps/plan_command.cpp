@@ -357,7 +357,7 @@ int run_plan(PlanOptions& o) {
       HandState st = make_state(hand);
       forward_kinematics(hand, X_CO * g.start.X_OB, g.start.dofs, st);  // where the execution starts
       add(hand_mesh(hand, st), {240, 150, 40});
-      forward_kinematics(hand, X_CO * g.closed.X_OB, g.closed.dofs, st);  // the executed grasp
+      forward_kinematics_joints(hand, X_CO * g.closed.X_OB, g.closed.state.joints, st);  // the executed grasp
       add(hand_mesh(hand, st), {60, 200, 90});
     }
     save_ply(out_path("scene.ply"), all);

@@ -64,7 +64,10 @@ def write_sidecar(path, name, urdf, base, approach, dofs, eg_origin, eg_vectors,
         out.write("approach:\n  position: %s\n  direction: %s\n  up: %s\n" % tuple(yaml_list(v) for v in approach))
         out.write("dofs:\n")
         for d in dofs:
-            out.write("  - name: %s\n    limits: %s\n    close: %d\n    joints:\n" % (d["name"], yaml_list(d["limits"]), d.get("close", 0)))
+            out.write("  - name: %s\n    limits: %s\n    close: %d\n" % (d["name"], yaml_list(d["limits"]), d.get("close", 0)))
+            if d.get("compliant"):
+                out.write("    compliant: true\n")
+            out.write("    joints:\n")
             for j in d["joints"]:
                 out.write("      - {joint: %s, ratio: %.12g, offset: %.12g}\n" % (j[0], j[1], j[2]))
         out.write("eigengrasps:\n  origin: %s\n  vectors:\n" % yaml_list(eg_origin))
@@ -108,7 +111,8 @@ def barrett():
         u.link(name + "_distal", [("box", (0.022, 0.018, 0.055), (0, 0, 0.0275), (0, 0, 0))])
         u.joint(name + "_distal_joint", "revolute", name + "_proximal", name + "_distal", (0, 0, 0.07), (0, 0, 0), axis,
                 40 * D, 88 * D)
-        dofs.append({"name": name + "_flex", "limits": (0, 144 * D), "close": 1,
+        # compliant: the break-away clutch (a blocked proximal link, the distal closes on).
+        dofs.append({"name": name + "_flex", "limits": (0, 144 * D), "close": 1, "compliant": True,
                      "joints": [(name + "_proximal_joint", 1.0, 5 * D), (name + "_distal_joint", 1.0 / 3.0, 40 * D)]})
         # Contacts on the inner faces (the flexion side, +-y in the link frames at rest).
         n_in = (0, flex_dir, 0)
@@ -213,7 +217,8 @@ def parallel():
         u.joint(name + "_joint", "prismatic", "hand", name, (0, 0, 0.0584), (0, 0, 0), (0, s, 0), 0, 0.04)
         for z in (0.025, 0.037, 0.049):
             contacts.append((name, (0, s * 0.0005, z), (0, -s, 0)))
-    dofs = [{"name": "width", "limits": (0, 0.04), "close": -1, "joints": [("left_finger_joint", 1.0, 0.0), ("right_finger_joint", 1.0, 0.0)]}]
+    # compliant: each finger stops at its own contact (a self-centring grip).
+    dofs = [{"name": "width", "limits": (0, 0.04), "close": -1, "compliant": True, "joints": [("left_finger_joint", 1.0, 0.0), ("right_finger_joint", 1.0, 0.0)]}]
     u.write(os.path.join(OUT, "parallel.urdf"))
     write_sidecar(os.path.join(OUT, "parallel.yaml"), "parallel", "parallel.urdf", "hand",
                   ((0, 0, 0.1034), (0, 0, 1), (0, 1, 0)), dofs, (0.02,), [("EG0 open/close (m per unit)", (0.01,))],

@@ -20,18 +20,21 @@ dofs:
   - name: f1_flex
     limits: [0, 2.51327412287]
     close: 1
+    compliant: true
     joints:
       - {joint: f1_proximal_joint, ratio: 1, offset: 0.0872664625997}
       - {joint: f1_distal_joint, ratio: 0.333333333333, offset: 0.698131700798}
   - name: f2_flex
     limits: [0, 2.51327412287]
     close: 1
+    compliant: true
     joints:
       - {joint: f2_proximal_joint, ratio: 1, offset: 0.0872664625997}
       - {joint: f2_distal_joint, ratio: 0.333333333333, offset: 0.698131700798}
   - name: f3_flex
     limits: [0, 2.51327412287]
     close: 1
+    compliant: true
     joints:
       - {joint: f3_proximal_joint, ratio: 1, offset: 0.0872664625997}
       - {joint: f3_distal_joint, ratio: 0.333333333333, offset: 0.698131700798}

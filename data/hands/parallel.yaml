@@ -14,6 +14,7 @@ dofs:
   - name: width
     limits: [0, 0.04]
     close: -1
+    compliant: true
     joints:
       - {joint: left_finger_joint, ratio: 1, offset: 0}
       - {joint: right_finger_joint, ratio: 1, offset: 0}

@@ -4,6 +4,7 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -57,16 +58,16 @@ namespace {
 
 constexpr double kTouchM = 0.001;  // closing stops this close to the object or the table
 
-/// Links moved by a DOF: the children of its joints and everything below them.
-std::vector<std::vector<int>> links_moved_by_dof(const HandModel& hand) {
-  std::vector<std::vector<int>> out(hand.dofs.size());
-  for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
+/// Links moved by each joint: its child and everything below it.
+std::vector<std::vector<int>> links_below_joint(const HandModel& hand) {
+  std::vector<std::vector<int>> out(hand.joints.size());
+  for (std::size_t k = 0; k < hand.joints.size(); ++k) {
     std::vector<bool> moved(hand.links.size(), false);
-    for (const auto& c : hand.dofs[d].couplings) moved[static_cast<std::size_t>(hand.joints[static_cast<std::size_t>(c.joint)].child_link)] = true;
+    moved[static_cast<std::size_t>(hand.joints[k].child_link)] = true;
     for (const auto& j : hand.joints)  // topological order: parents first
       if (moved[static_cast<std::size_t>(j.parent_link)]) moved[static_cast<std::size_t>(j.child_link)] = true;
     for (std::size_t l = 0; l < moved.size(); ++l)
-      if (moved[l]) out[d].push_back(static_cast<int>(l));
+      if (moved[l]) out[k].push_back(static_cast<int>(l));
   }
   return out;
 }
@@ -109,10 +110,23 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   g.X_OB = X_OB;
   g.state = make_state(hand);
   g.dofs = start;
-  const auto moved = links_moved_by_dof(hand);
+  for (std::size_t d = 0; d < hand.dofs.size(); ++d)
+    g.dofs[static_cast<Eigen::Index>(d)] = std::min(std::max(start[static_cast<Eigen::Index>(d)], hand.dofs[d].lower), hand.dofs[d].upper);
+  const auto below = links_below_joint(hand);
+  // Per DOF: whether it still closes, and which of its couplings still move (a compliant DOF
+  // stops only the joints whose links touch).
   std::vector<bool> active(hand.dofs.size());
-  for (std::size_t d = 0; d < hand.dofs.size(); ++d) active[d] = hand.dofs[d].close != 0;
-  forward_kinematics(hand, X_OB, g.dofs, g.state);
+  std::vector<std::vector<bool>> moving(hand.dofs.size());
+  for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
+    active[d] = hand.dofs[d].close != 0;
+    moving[d].assign(hand.dofs[d].couplings.size(), true);
+  }
+  Eigen::VectorXd joints(static_cast<Eigen::Index>(hand.joints.size()));
+  dofs_to_joints(hand, g.dofs, joints);
+  forward_kinematics_joints(hand, X_OB, joints, g.state);
+  g.state.dofs = g.dofs;
+  std::vector<int> touching;
+  Eigen::VectorXd before = joints;
   for (int step = 0; step < 2000; ++step) {
     bool any = false;
     for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
@@ -126,21 +140,43 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
         active[d] = false;
         continue;
       }
-      g.dofs[static_cast<Eigen::Index>(d)] = next;
-      forward_kinematics(hand, X_OB, g.dofs, g.state);
-      bool touch = false;
-      for (int l : moved[d]) touch = touch || link_touches(ev, g.state, l);
-      if (touch) {  // stop just before the touch
-        g.dofs[static_cast<Eigen::Index>(d)] = old;
-        forward_kinematics(hand, X_OB, g.dofs, g.state);
-        active[d] = false;
+      before = joints;
+      for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
+        if (!moving[d][c]) continue;
+        const DofCoupling& k = dof.couplings[c];
+        const Joint& j = hand.joints[static_cast<std::size_t>(k.joint)];
+        joints[k.joint] = std::min(std::max(k.ratio * next + k.offset, j.lower), j.upper);
+      }
+      forward_kinematics_joints(hand, X_OB, joints, g.state);
+      touching.clear();
+      for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
+        if (!moving[d][c]) continue;
+        for (int l : below[static_cast<std::size_t>(dof.couplings[c].joint)])
+          if (std::find(touching.begin(), touching.end(), l) == touching.end() && link_touches(ev, g.state, l)) touching.push_back(l);
+      }
+      if (!touching.empty()) {  // stop just before the touch
+        joints = before;
+        forward_kinematics_joints(hand, X_OB, joints, g.state);
+        bool still = false;
+        for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
+          if (!moving[d][c]) continue;
+          const auto& moved = below[static_cast<std::size_t>(dof.couplings[c].joint)];
+          const bool blocked = !dof.compliant || std::any_of(touching.begin(), touching.end(), [&](int l) {
+            return std::find(moved.begin(), moved.end(), l) != moved.end();
+          });
+          if (blocked) moving[d][c] = false;
+          still = still || moving[d][c];
+        }
+        if (!still) active[d] = false;
         continue;
       }
+      g.dofs[static_cast<Eigen::Index>(d)] = next;
       any = true;
     }
     g.steps = step;
     if (!any) break;
   }
+  g.state.dofs = g.dofs;
   // Contacts: links within 3 mm of the object, one per touching patch.
   const auto& sdf = ev.object().sdf;
   const float reach = 0.003f;

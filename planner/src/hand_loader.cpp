@@ -240,6 +240,7 @@ HandModel load_hand(const std::string& path) {
         dof.close = d["close"].as<int>();
         if (dof.close < -1 || dof.close > 1) fail(path, "dof '" + dof.name + "': close must be -1, 0 or 1");
       }
+      if (d["compliant"]) dof.compliant = d["compliant"].as<bool>();
       for (const auto& j : d["joints"]) {
         DofCoupling c;
         const std::string jn = j["joint"].as<std::string>();

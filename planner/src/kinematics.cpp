@@ -64,6 +64,12 @@ void forward_kinematics(const HandModel& hand, const Eigen::Isometry3d& X_OB, co
   for (int i = 0; i < hand.dof_count(); ++i)
     s.dofs[i] = std::min(std::max(dofs[i], hand.dofs[static_cast<std::size_t>(i)].lower), hand.dofs[static_cast<std::size_t>(i)].upper);
   dofs_to_joints(hand, s.dofs, s.joints);
+  forward_kinematics_joints(hand, X_OB, s.joints, s);
+}
+
+void forward_kinematics_joints(const HandModel& hand, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& joints,
+                               HandState& s) {
+  if (&joints != &s.joints) s.joints = joints;
   s.X_OL[0] = X_OB;
   for (std::size_t k = 0; k < hand.joints.size(); ++k) {
     const Joint& j = hand.joints[k];

@@ -163,7 +163,7 @@ GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpac
   v.force_closure = q.force_closure;
   v.epsilon = q.epsilon;
   v.contacts = g.contacts.size();
-  v.closed_dofs = g.dofs;
+  v.closed_joints = g.state.joints;
   v.closed_X_OB = X_TO.inverse() * g.X_OB;
   return v;
 }

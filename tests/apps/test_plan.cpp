@@ -118,7 +118,15 @@ TEST(Plan, DepthImageAndItsPcdGiveTheSameObjectAndComparableGrasps) {
   const auto a = load(dir + "/a/grasps.json"), b = load(dir + "/b/grasps.json");
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(a["object"]["X_CO"]["position_m"][k].get<double>(), b["object"]["X_CO"]["position_m"][k].get<double>(), 0.003);
-  EXPECT_NEAR(a["pregrasps"][0]["q_mm"].get<double>(), b["pregrasps"][0]["q_mm"].get<double>(), 10.0);
+  // The ranking is by the executed grasp, so the two top grasps need not be the same family;
+  // both must hold on the model, and the best Q among the returned ones must be comparable.
+  for (const auto* r : {&a, &b}) EXPECT_TRUE((*r)["pregrasps"][0]["closed_grasp"]["force_closure"].get<bool>());
+  auto min_q = [](const nlohmann::json& r) {
+    double q = 1e9;
+    for (const auto& p : r["pregrasps"]) q = std::min(q, p["q_mm"].get<double>());
+    return q;
+  };
+  EXPECT_NEAR(min_q(a), min_q(b), 10.0);
 }
 
 TEST(Plan, EveryHandAndPlannerAndAConfigFile) {

@@ -39,17 +39,21 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
 struct ClosedGrasp {
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< hand base after the approach
   double approach_m = 0;  ///< distance travelled along the approach direction before closing
-  Eigen::VectorXd dofs;  ///< after closing
+  Eigen::VectorXd dofs;  ///< after closing (where each DOF's drive stopped)
   std::vector<GraspContact> contacts;
   std::vector<std::string> contact_links;
   int steps = 0;
+  /// The closed hand. Its joints (state.joints) are the pose to reproduce: with a compliant
+  /// DOF (Dof::compliant) they need not follow from `dofs`.
   HandState state;
 };
 
 /// Auto-grasp: from the pregrasp DOFs, every DOF with a closing direction moves in steps of
 /// 0.01 rad (0.5 mm for prismatic joints) until a link it moves touches the object (one of
 /// its distance-grid samples comes within 1 mm, or the evaluator's clearance if smaller) or
-/// the table, or the DOF reaches its limit; the others go on. Contacts: per touching link, the sample nearest the object in each patch
+/// the table, or the DOF reaches its limit; the others go on. A compliant DOF stops only the
+/// joints that move a touching link and closes on with the rest (the Barrett's break-away:
+/// a blocked proximal link, the distal joint closes on). Contacts: per touching link, the sample nearest the object in each patch
 /// that touches, projected on the surface, with the surface normal from the distance grid.
 ClosedGrasp close_hand(const Evaluator& evaluator, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& pregrasp_dofs);
 

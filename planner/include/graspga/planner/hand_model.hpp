@@ -64,6 +64,11 @@ struct Dof {
   double lower = 0, upper = 0;
   /// Auto-grasp: +1 closes towards the upper limit, -1 towards the lower, 0 stays.
   int close = 0;
+  /// Auto-grasp with several coupled joints: when a link touches, only the joints that move
+  /// it stop and the DOF's other joints go on closing (the Barrett's break-away clutch: a
+  /// blocked proximal link lets its distal joint close on; a parallel gripper's fingers each
+  /// stop at their own contact). false: the whole DOF stops at the first touch.
+  bool compliant = false;
   std::vector<DofCoupling> couplings;
 };
 

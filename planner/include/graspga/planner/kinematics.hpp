@@ -43,4 +43,10 @@ double shape_lowest_z(const CollisionShape& shape, const Eigen::Isometry3d& X_OS
 void forward_kinematics(const HandModel& hand, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs,
                         HandState& state);
 
+/// Link poses and virtual contacts from joint values (one per joint, within the URDF
+/// limits), for hand states that DOFs cannot express: a compliant DOF whose joints stopped
+/// apart (Dof::compliant). state.dofs is left as it is.
+void forward_kinematics_joints(const HandModel& hand, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& joints,
+                               HandState& state);
+
 }  // namespace graspga

@@ -95,7 +95,7 @@ struct GroundTruthVerdict {
   bool force_closure = false;
   double epsilon = 0;
   std::size_t contacts = 0;
-  Eigen::VectorXd closed_dofs;  ///< the hand closed on the truth
+  Eigen::VectorXd closed_joints;  ///< the hand closed on the truth (joint values; empty if not closed)
   Eigen::Isometry3d closed_X_OB = Eigen::Isometry3d::Identity();  ///< its base pose (after the approach), in O
   bool success() const { return pregrasp_collision_free && force_closure; }
 };
