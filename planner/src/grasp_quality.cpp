@@ -167,7 +167,10 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
           if (blocked) moving[d][c] = false;
           still = still || moving[d][c];
         }
-        if (!still) active[d] = false;
+        if (still)
+          any = true;  // its other joints close on next step
+        else
+          active[d] = false;
         continue;
       }
       g.dofs[static_cast<Eigen::Index>(d)] = next;

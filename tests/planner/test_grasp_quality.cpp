@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "graspga/planner/grasp_quality.hpp"
+#include "graspga/planner/kinematics.hpp"
 #include "graspga/planner/pregrasp.hpp"
 #include "graspga/planner/grasp_objective.hpp"
 #include "graspga/planner/potential_quality.hpp"
@@ -133,6 +135,60 @@ TEST(AutoGrasp, ParallelGripperClosesOnABoxAndHolds) {
   p.friction = 1.0;
   const WrenchQuality q = wrench_quality(g.contacts, Eigen::Vector3d(0, 0, 0.05), 0.07, p);
   EXPECT_TRUE(q.force_closure) << q.wrenches << " wrenches";
+}
+
+TEST(AutoGrasp, BarrettBreakAwayWrapsTheDistalLinksOnceTheProximalLinksAreBlocked) {
+  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/barrett.yaml");
+  HandModel rigid = hand;
+  for (auto& d : rigid.dofs) d.compliant = false;
+  // A 68 mm cylinder lying across the closing plane, its axis 40 mm above the palm: the
+  // opening fingers' proximal links meet its sides first.
+  TriangleMesh cyl = make_revolution({Eigen::Vector2f(0, -0.05f), Eigen::Vector2f(0.034f, -0.05f),
+                                      Eigen::Vector2f(0.034f, 0.05f), Eigen::Vector2f(0, 0.05f)}, 48);
+  cyl.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, 0.2f) * Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY())));
+  const ObjectGeometry obj = make_object_geometry(sample_surface(cyl, 4000, 1), cyl);
+  const Eigen::Isometry3d X_OB(Eigen::Translation3d(0, 0, 0.16));
+  const Eigen::VectorXd open = Eigen::VectorXd::Zero(4);
+  const ClosedGrasp g = close_hand(Evaluator(hand, obj, SearchSpace::paper(hand)), X_OB, open);
+  const ClosedGrasp r = close_hand(Evaluator(rigid, obj, SearchSpace::paper(rigid)), X_OB, open);
+  for (const char* f : {"f1", "f2", "f3"}) {
+    const int prox = hand.joint_index(std::string(f) + "_proximal_joint"), dist = hand.joint_index(std::string(f) + "_distal_joint");
+    // The proximal joint stops where the rigid finger stops; the distal closes on, beyond
+    // its coupling (1/3 of the proximal + 40 deg), until its link touches as well.
+    EXPECT_NEAR(g.state.joints[prox], r.state.joints[prox], 0.011) << f;
+    EXPECT_GT(g.state.joints[dist], r.state.joints[dist] + 0.15) << f;
+    const auto has = [](const ClosedGrasp& c, const std::string& link) {
+      return std::find(c.contact_links.begin(), c.contact_links.end(), link) != c.contact_links.end();
+    };
+    EXPECT_TRUE(has(g, std::string(f) + "_distal")) << f;
+    EXPECT_FALSE(has(r, std::string(f) + "_distal")) << f;
+  }
+  // The hand drawn from its closed joints is the hand that was closed.
+  HandState st = make_state(hand);
+  forward_kinematics_joints(hand, X_OB, g.state.joints, st);
+  for (std::size_t l = 0; l < hand.links.size(); ++l) EXPECT_TRUE(st.X_OL[l].isApprox(g.state.X_OL[l]));
+}
+
+TEST(AutoGrasp, CompliantGripperFingersEachStopAtTheirOwnContact) {
+  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
+  ASSERT_TRUE(hand.dofs[0].compliant);
+  HandModel rigid = hand;
+  rigid.dofs[0].compliant = false;
+  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);
+  box.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0.01f, 0)));  // 10 mm off the gripper's centre
+  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
+  const Eigen::Isometry3d X_OA = Eigen::Translation3d(0, 0, 0.06) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  Eigen::VectorXd open(1);
+  open << 0.04;
+  const ClosedGrasp g = close_hand(Evaluator(hand, obj, SearchSpace::paper(hand)), X_OA * hand.X_BA.inverse(), open);
+  const ClosedGrasp r = close_hand(Evaluator(rigid, obj, SearchSpace::paper(rigid)), X_OA * hand.X_BA.inverse(), open);
+  EXPECT_EQ(r.contact_links.size(), 1u);  // the nearer finger touches and the gripper stops
+  EXPECT_EQ(g.contact_links.size(), 2u);  // each finger goes on to its own face
+  const double left = g.state.joints[hand.joint_index("left_finger_joint")];
+  const double right = g.state.joints[hand.joint_index("right_finger_joint")];
+  EXPECT_NEAR(std::abs(left - right), 0.02, 0.002);  // the fingers 10 mm either side of their mean
+  EXPECT_TRUE(wrench_quality(g.contacts, Eigen::Vector3d(0, 0.01, 0.05), 0.07).force_closure);
+  EXPECT_FALSE(wrench_quality(r.contacts, Eigen::Vector3d(0, 0.01, 0.05), 0.07).force_closure);
 }
 
 
