@@ -63,6 +63,8 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
   cmd->add_flag("-q,--quiet", o.quiet, "print only the summary");
   cmd->add_flag("--oracle", o.oracle, "plan on the true mesh instead of the perceived model: what a perfect perception "
                                       "would give (the gap to a normal run is what perception costs)");
+  cmd->add_flag("--all-candidates", o.all_candidates, "also judge every ranked candidate of each plan on the truth, not only "
+                                                    "the top one: OUT/candidates.csv (how well the model's ranking predicts the truth)");
   cmd->add_flag("--pictures", o.pictures, "also write OUT/pictures/*.png per scene and configuration: the pregrasp and the "
                                           "hand closed on the true object (orange), the true object (blue) and the model "
                                           "(grey, left panel)");
@@ -179,6 +181,14 @@ int run_evaluate(const EvaluateOptions& o) {
   csv << "hand,config,object,pose,view,planned,q_mm,potential_epsilon,model_force_closure,model_epsilon,model_contacts,"
          "gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts,observed_to_truth_p50_mm,model_to_truth_p90_mm,standoff_mm,standoff_clear,gt_collision,plan_ms\n";
   if (o.pictures) fs::create_directories(o.out + "/pictures", ec);
+  std::ofstream cand_csv;
+  if (o.all_candidates) {
+    cand_csv.open(o.out + "/candidates.csv");
+    if (!cand_csv) throw Error(ExitCode::kOutput, o.out + "/candidates.csv: cannot write");
+    cand_csv << "hand,config,object,pose,view,rank,q_mm,model_holds,start_clear,standoff_mm,approach_z,model_epsilon,"
+                "model_contacts,model_contact_links,gt_pregrasp_collision_free,gt_force_closure,"
+                "gt_epsilon,gt_contacts\n";
+  }
   struct Tally {
     int scenes = 0, planned = 0, success = 0, fc = 0, free = 0;
     std::vector<double> eps, q, ms;
@@ -261,7 +271,8 @@ int run_evaluate(const EvaluateOptions& o) {
               QualityParams qp;
               qp.collision_clearance_m = cfg.clearance_m;
               const Evaluator ev(hand, geometry, space, qp);
-              const PlanRequest& req = cfg.req;
+              PlanRequest req = cfg.req;
+              if (o.all_candidates) req.top = std::max(req.top, req.epsilon_candidates);  // the same ranking, not cut
               const auto t0 = std::chrono::steady_clock::now();
               const PlanOutcome plan = plan_grasps(ev, req);
               ms = segment_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -280,8 +291,20 @@ int run_evaluate(const EvaluateOptions& o) {
                 potential = ev.evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
                 WrenchQualityParams wq;
                 wq.friction = o.friction;
-                v = o.oracle ? judge_on_ground_truth(hand, space, best, truth_T, Eigen::Vector4d(0, 0, 1, 0), wq)
-                             : judge_on_ground_truth(hand, space, best, truth, table_O, wq);
+                auto judge = [&](const PlannedGrasp& g) {
+                  return o.oracle ? judge_on_ground_truth(hand, space, g, truth_T, Eigen::Vector4d(0, 0, 1, 0), wq)
+                                  : judge_on_ground_truth(hand, space, g, truth, table_O, wq);
+                };
+                v = judge(best);
+                for (std::size_t r = 0; o.all_candidates && r < plan.grasps.size(); ++r) {
+                  const PlannedGrasp& g = plan.grasps[r];
+                  const GroundTruthVerdict w = r == 0 ? v : judge(g);
+                  cand_csv << hand.name << ',' << cfg.name << ',' << obj << ',' << pose << ',' << view << ',' << r << ','
+                           << g.pregrasp.q_mm << ',' << g.holds() << ',' << g.start.clear << ',' << 1000.0 * g.start.distance_m
+                           << ',' << g.start.approach_O.z() << ',' << g.quality.epsilon << ','
+                           << g.closed.contacts.size() << ',' << g.closed.contact_links.size() << ','
+                           << w.pregrasp_collision_free << ',' << w.force_closure << ',' << w.epsilon << ',' << w.contacts << '\n';
+                }
                 if (o.pictures) {
                   TriangleMesh model_O = model.mesh_C;
                   model_O.transform(X_OC);

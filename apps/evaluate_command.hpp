@@ -32,6 +32,7 @@ struct EvaluateOptions {
   bool quiet = false;
   bool pictures = false;
   bool oracle = false;
+  bool all_candidates = false;
 };
 
 void add_evaluate_command(CLI::App& app, EvaluateOptions& o);

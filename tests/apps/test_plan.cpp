@@ -180,9 +180,20 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   EXPECT_EQ(pictures, 4);
   // Planned on the truth itself (--oracle), a glass holds with the default planner.
   const std::string oracle = test::temp_dir("evaluate_oracle");
-  const Result ro = graspga("evaluate --objects glass --poses 1 --views 1 --configs closure:epsilon --oracle -q --out " + oracle);
+  const Result ro = graspga("evaluate --objects glass --poses 1 --views 1 --configs closure:epsilon --oracle --all-candidates "
+                            "-q --out " + oracle);
   ASSERT_EQ(ro.code, 0) << ro.out;
   EXPECT_NE(ro.out.find("| 1/1 |"), std::string::npos) << ro.out;
+  // --all-candidates: every ranked candidate judged on the truth; the first is the top grasp.
+  std::ifstream cand(oracle + "/candidates.csv");
+  std::string header, first;
+  std::getline(cand, header);
+  std::getline(cand, first);
+  int candidates = 1;
+  for (std::string line; std::getline(cand, line);) ++candidates;
+  EXPECT_NE(header.find("gt_force_closure"), std::string::npos);
+  EXPECT_EQ(first.rfind("barrett,closure:epsilon,glass,0,0,0,", 0), 0u) << first;
+  EXPECT_GT(candidates, 5);
   EXPECT_EQ(graspga("evaluate --configs q:beauty --out " + out).code, 2);
   EXPECT_EQ(graspga("evaluate --configs sideways --out " + out).code, 2);
 }
