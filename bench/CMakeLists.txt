@@ -15,4 +15,4 @@ target_compile_definitions(bench_ga PRIVATE GRASPGA_DATA_DIR="${PROJECT_SOURCE_D
 add_executable(graspga-experiments experiments.cpp)
 target_link_libraries(graspga-experiments PRIVATE graspga_planner graspga_scenegen CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(graspga-experiments SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(graspga-experiments PRIVATE GRASPGA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(graspga-experiments PRIVATE GRASPGA_DATA_DIR="${PROJECT_SOURCE_DIR}/data" GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

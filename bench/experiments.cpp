@@ -2,6 +2,7 @@
 //   fig5   GA vs the random planner over evaluations (Barrett, glass): CSV + PNG
 //   table3 the p_c x p_m x n grid, 5 runs each: CSV + heat map PNG
 //   fig6   Barrett and the human hand x the four objects, 5 runs: CSV + a picture of each best
+//   holdable  how rare grasps that hold are: random pregrasps on each true mesh, executed
 // Every run is seeded (run r uses seed r + 1); the object models come from generated depth
 // frames through the real pipeline (segmentation, completion, hull).
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -20,6 +22,7 @@
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/planner/collision_checker.hpp"
 #include "graspga/planner/grasp_objective.hpp"
+#include "graspga/planner/pipeline.hpp"
 #include "graspga/planner/pregrasp.hpp"
 #include "graspga/scenegen/scenegen.hpp"
 
@@ -115,6 +118,10 @@ int main(int argc, char** argv) {
   auto* fig6 = app.add_subcommand("fig6", "Barrett and human hand x glass, saucer, toothpaste, bottle");
   fig6->add_option("--generations", generations, "generations per run")->capture_default_str();
   fig6->add_option("--runs", runs, "runs per combination")->capture_default_str();
+  int samples = 20000;
+  auto* holdable = app.add_subcommand("holdable", "how rare grasps that hold are: random collision-free pregrasps on each true "
+                                                 "mesh, executed as the planner does (20 mm standoff, approach, auto-grasp)");
+  holdable->add_option("--samples", samples, "random pregrasps per hand and object")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -246,6 +253,92 @@ int main(int argc, char** argv) {
                     hname.c_str(), oname.c_str(), mean(q), q.size(), best.fitness, rejected, examined);
         std::fflush(stdout);
         if (!q.empty()) render_pregrasp(out + "/fig6_" + hname + "_" + oname + ".png", hand, oc, best);
+      }
+    }
+  }
+  if (holdable->parsed()) {
+    // Each object's true mesh on the table (z = 0 in O), planned on directly: no perception.
+    // Uniform genes in the auto space, 3 mm clearance (the planner's defaults); the grasp is
+    // executed from a standoff as plan_grasps does, and holds when the closed hand is
+    // FCL-free and in force closure (mu = 1).
+    std::ofstream csv(out + "/holdable.csv");
+    csv << "hand,object,sampler,samples,collision_free,hold,hold_share_of_collision_free\n";
+    const std::string ycb = std::string(GRASPGA_SOURCE_DIR) + "/../shared/data/ycb";
+    std::vector<std::pair<std::string, TriangleMesh>> objects;
+    for (const auto& name : scenegen::sample_object_names()) objects.emplace_back(name, scenegen::make_sample_object(name));
+    for (const auto& [name, file] : {std::pair<std::string, std::string>{"mustard", "mustard_bottle"}, {"gelatin", "gelatin_box"}})
+      if (fs::exists(ycb + "/" + file + "/textured_simple_reoriented.obj")) {
+        TriangleMesh m = load_obj(ycb + "/" + file + "/textured_simple_reoriented.obj");
+        float zmin = 1e9f;
+        for (const auto& v : m.vertices) zmin = std::min(zmin, v.z());
+        m.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, -zmin)));
+        objects.emplace_back(name, m);
+      }
+    for (const std::string hname : {"barrett", "human", "parallel"}) {
+      const HandModel hand = load_hand(hand_file(hname));
+      for (const auto& [oname, mesh] : objects) {
+        const ObjectGeometry truth = make_object_geometry(sample_surface(mesh, 6000, 5), mesh);
+        const SearchSpace space = SearchSpace::scaled_to_object(hand, truth.extent_O_m);
+        QualityParams qp;
+        qp.collision_clearance_m = defaults::kClearanceM;
+        const Evaluator ev(hand, truth, space, qp);
+        const CollisionChecker fcl(hand, mesh);
+        EvalWorkspace ws = ev.make_workspace();
+        std::mt19937_64 rng(7);
+        const GeneBounds& b = space.bounds();
+        std::vector<double> genes(b.size());
+        // Two samplers: uniform genes in the whole space, and approaches to the surface: a
+        // random surface point, the approach within 30 deg of its inward normal, the palm 0 to
+        // 60 mm off along it, a random roll and random amplitudes.
+        const std::vector<Eigen::Vector3f> surface = sample_surface(mesh, 4000, 3);
+        auto normal_at = [&](const Eigen::Vector3f& p) {
+          const float h = 0.002f;
+          Eigen::Vector3f g;
+          for (int i = 0; i < 3; ++i) {
+            Eigen::Vector3f e = Eigen::Vector3f::Zero();
+            e[i] = h;
+            g[i] = truth.sdf.distance(p + e) - truth.sdf.distance(p - e);
+          }
+          return Eigen::Vector3d(g.normalized().cast<double>());
+        };
+        std::uniform_real_distribution<double> U(0, 1);
+        long free[2] = {0, 0}, hold[2] = {0, 0};
+        for (int sampler = 0; sampler < 2; ++sampler)
+          for (int i = 0; i < samples; ++i) {
+            if (sampler == 0) {
+              for (std::size_t k = 0; k < b.size(); ++k) genes[k] = b.lower[k] + (b.upper[k] - b.lower[k]) * U(rng);
+            } else {
+              const Eigen::Vector3f& p = surface[static_cast<std::size_t>(U(rng) * static_cast<double>(surface.size() - 1))];
+              const Eigen::Vector3d n = normal_at(p);
+              Eigen::Vector3d tilt = Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5).cross(n);
+              if (tilt.norm() < 1e-9) tilt = n.unitOrthogonal();
+              const Eigen::Vector3d a = Eigen::AngleAxisd(M_PI / 6 * U(rng), tilt.normalized()) * (-n);
+              Eigen::Isometry3d X_OA = Eigen::Isometry3d::Identity();
+              const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
+              X_OA.linear() = R * Eigen::AngleAxisd(2 * M_PI * U(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+              X_OA.translation() = p.cast<double>() - (0.06 * U(rng)) * a;
+              Eigen::VectorXd amp(hand.eigengrasp_count());
+              for (int k = 0; k < amp.size(); ++k) amp[k] = b.lower[6 + k] + (b.upper[6 + k] - b.lower[6 + k]) * U(rng);
+              genes = space.genes_for(X_OA, amp);
+            }
+            if (ev.evaluate(genes.data(), ws).collides) continue;
+            ++free[sampler];
+            const Eigen::Isometry3d X = space.base_pose(hand, genes.data());
+            const Eigen::VectorXd dofs = ws.dofs;
+            const Standoff start = make_standoff(ev, X, dofs, 0.02, 0.005);
+            const ClosedGrasp g = execute_grasp(ev, start.X_OB, start.dofs, start.approach_O, start.distance_m + 0.03);
+            if (g.contacts.size() < 2 || fcl.check(g.state).any()) continue;
+            hold[sampler] += wrench_quality(g.contacts, truth.centre_O, truth.radius_m).force_closure;
+          }
+        for (int sampler = 0; sampler < 2; ++sampler) {
+          const char* sname = sampler == 0 ? "uniform" : "surface";
+          csv << hname << ',' << oname << ',' << sname << ',' << samples << ',' << free[sampler] << ',' << hold[sampler] << ','
+              << (free[sampler] ? static_cast<double>(hold[sampler]) / free[sampler] : 0.0) << '\n';
+          std::printf("holdable %s x %s, %s: %ld of %d pregrasps collision-free, %ld of them hold (%.2f%%)\n", hname.c_str(),
+                      oname.c_str(), sname, free[sampler], samples, hold[sampler],
+                      free[sampler] ? 100.0 * hold[sampler] / free[sampler] : 0.0);
+        }
+        std::fflush(stdout);
       }
     }
   }
