@@ -47,6 +47,7 @@ int run_hands(const HandsOptions& o) {
   for (const auto& d : h.dofs) {
     std::cout << "  dof " << d.name << " [" << d.lower << ", " << d.upper << "] (rad or m) ->";
     for (const auto& c : d.couplings) std::cout << " " << h.joints[static_cast<std::size_t>(c.joint)].name;
+    if (d.close != 0) std::cout << "; closes " << (d.close > 0 ? "up" : "down") << (d.compliant ? ", compliant" : "");
     std::cout << "\n";
   }
   if (!o.check) return 0;

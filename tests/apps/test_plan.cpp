@@ -301,5 +301,15 @@ TEST(Plan, RealKinectFrameFromTheSharedData) {
   expect_valid_grasps_json(load(out + "/grasps.json"), 4);
 }
 
+TEST(Hands, ListsDofsWithHowTheyClose) {
+  const Result b = graspga("hands barrett");
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("dof f1_flex"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("closes up, compliant"), std::string::npos) << b.out;  // the break-away clutch
+  const Result h = graspga("hands human");
+  ASSERT_EQ(h.code, 0) << h.out;
+  EXPECT_EQ(h.out.find("compliant"), std::string::npos) << h.out;
+}
+
 }  // namespace
 }  // namespace graspga
