@@ -220,9 +220,10 @@ std::map<std::string, int> holds_per_config(const std::string& csv_path) {
 TEST(Evaluate, TheDefaultPlannerHoldsFarMoreOftenThanThePapers) {
   // 8 scenes (4 objects, 2 views) planned with the default budget: the paper's planner and
   // the default one (closure objective, executed grasps ranked by epsilon), judged on the truth.
+  // Measured: the default 7 of 8, the paper's planner 3.
   const std::string out = test::temp_dir("evaluate_fc");
   const Result r = graspga("evaluate --objects glass,bottle,mustard,gelatin --poses 1 --views 2 "
-                           "--configs paper,closure:epsilon -q --out " + out);
+                           "--configs paper,closure:epsilon --threads 2 -q --out " + out);  // the same plans on any machine
   ASSERT_EQ(r.code, 0) << r.out;
   const auto holds = holds_per_config(out + "/results.csv");
   RecordProperty("paper_holds", holds.at("paper"));
