@@ -196,6 +196,12 @@ int run_evaluate(const EvaluateOptions& o) {
   std::map<std::pair<std::string, std::string>, Tally> tally;
   // (hand, config) -> object -> (scenes that hold, scenes)
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::pair<int, int>>> holds_by_object;
+  // --all-candidates, per (hand, config): scenes with a candidate that holds on the truth,
+  // candidates that hold on the model, and those of them that also hold on the truth.
+  struct CandidateTally {
+    int scenes_reachable = 0, model_holds = 0, model_and_truth_hold = 0;
+  };
+  std::map<std::pair<std::string, std::string>, CandidateTally> cand_tally;
 
   for (const auto& hand_name : o.hands) {
     const HandModel hand = load_hand(find_hand(hand_name));
@@ -296,15 +302,21 @@ int run_evaluate(const EvaluateOptions& o) {
                                   : judge_on_ground_truth(hand, space, g, truth, table_O, wq);
                 };
                 v = judge(best);
+                bool reachable = false;
                 for (std::size_t r = 0; o.all_candidates && r < plan.grasps.size(); ++r) {
                   const PlannedGrasp& g = plan.grasps[r];
                   const GroundTruthVerdict w = r == 0 ? v : judge(g);
+                  CandidateTally& ct = cand_tally[{hand.name, cfg.name}];
+                  reachable = reachable || w.success();
+                  ct.model_holds += g.holds();
+                  ct.model_and_truth_hold += g.holds() && w.success();
                   cand_csv << hand.name << ',' << cfg.name << ',' << obj << ',' << pose << ',' << view << ',' << r << ','
                            << g.pregrasp.q_mm << ',' << g.holds() << ',' << g.start.clear << ',' << 1000.0 * g.start.distance_m
                            << ',' << g.start.approach_O.z() << ',' << g.quality.epsilon << ','
                            << g.closed.contacts.size() << ',' << g.closed.contact_links.size() << ','
                            << w.pregrasp_collision_free << ',' << w.force_closure << ',' << w.epsilon << ',' << w.contacts << '\n';
                 }
+                if (o.all_candidates) cand_tally[{hand.name, cfg.name}].scenes_reachable += reachable;
                 if (o.pictures) {
                   TriangleMesh model_O = model.mesh_C;
                   model_O.transform(X_OC);
@@ -365,6 +377,16 @@ int run_evaluate(const EvaluateOptions& o) {
       md << " " << (it == objects.end() ? 0 : it->second.first) << "/" << (it == objects.end() ? 0 : it->second.second) << " |";
     }
     md << "\n";
+  }
+  if (o.all_candidates) {
+    md << "\nEvery candidate judged on the truth (candidates.csv):\n\n| hand | objective:ranking | scenes where some "
+          "candidate holds | scenes where the top one holds | candidates that hold on the model | of them, on the truth |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const auto& [key, ct] : cand_tally) {
+      const Tally& t = tally[key];
+      md << "| " << key.first << " | " << key.second << " | " << ct.scenes_reachable << " of " << t.scenes << " | " << t.success
+         << " | " << ct.model_holds << " | " << ct.model_and_truth_hold << " |\n";
+    }
   }
   std::ofstream(o.out + "/summary.md") << md.str();
   std::cout << md.str();

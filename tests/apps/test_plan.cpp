@@ -194,6 +194,8 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   EXPECT_NE(header.find("gt_force_closure"), std::string::npos);
   EXPECT_EQ(first.rfind("barrett,closure:epsilon,glass,0,0,0,", 0), 0u) << first;
   EXPECT_GT(candidates, 5);
+  EXPECT_NE(ro.out.find("scenes where some candidate holds"), std::string::npos) << ro.out;
+  EXPECT_NE(ro.out.find("| 1 of 1 | 1 |"), std::string::npos) << ro.out;
   EXPECT_EQ(graspga("evaluate --configs q:beauty --out " + out).code, 2);
   EXPECT_EQ(graspga("evaluate --configs sideways --out " + out).code, 2);
 }
