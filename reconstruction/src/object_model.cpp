@@ -83,19 +83,30 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   }
   const RangeMap ranges(m.points_C, 2.f * spacing / c.norm());
   const float tol = static_cast<float>(prm.mirror_visibility_tol_m);
-  double shift = 0;
+  // The first position with at most `mirror_max_violation` of the mirrored points in front
+  // of the observed surface; then, within `mirror_refine_m` behind it, the first one with at
+  // most `mirror_strict_violation` (thin hidden sides: a few violating points on the top of a
+  // box seen face-on are within the loose budget). Further back every position passes, so
+  // the refinement is not allowed to run away.
+  double shift = 0, strict_shift = -1;
   bool found = false;
   for (double t = 0; t <= prm.mirror_max_shift_m + 1e-9; t += prm.mirror_step_m) {
+    if (found && t > shift + prm.mirror_refine_m + 1e-9) break;
     const Eigen::Vector3f a = c + view * static_cast<float>(t);
     std::size_t bad = 0;
     for (std::size_t i = 0; i < n_obs; ++i)
       bad += ranges.occludes_observed(rotate_half_turn(m.points_C[i], a, n), tol);
-    if (static_cast<double>(bad) <= prm.mirror_max_violation * static_cast<double>(n_obs)) {
+    const double share = static_cast<double>(bad) / static_cast<double>(n_obs);
+    if (!found && share <= prm.mirror_max_violation) {
       shift = t;
       found = true;
+    }
+    if (found && share <= prm.mirror_strict_violation) {
+      strict_shift = t;
       break;
     }
   }
+  if (strict_shift >= 0) shift = strict_shift;
   if (!found) return 0;  // no consistent axis: keep the observed points only
   const Eigen::Vector3f a = c + view * static_cast<float>(shift);
   const float h = static_cast<float>(prm.inferred_min_spacing_m);

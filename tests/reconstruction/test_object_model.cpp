@@ -14,9 +14,8 @@ struct Fit {
   ObjectModel model;
 };
 
-Fit fit(const test::GeneratedScene& g, CompletionMethod completion) {
+Fit fit(const test::GeneratedScene& g, CompletionMethod completion, ReconstructionParams p = {}) {
   const Scene s = segment_scene(g.cloud, {});
-  ReconstructionParams p;
   p.completion = completion;
   Fit f;
   f.model = build_object_model(s.objects.at(0), s.plane, p);
@@ -58,6 +57,22 @@ TEST_P(ModelOfPaperObject, MeshIsClosedNearTheTruthAndCompletionHelps) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Objects, ModelOfPaperObject, ::testing::Values("glass", "saucer", "toothpaste", "bottle"));
+
+TEST(MirrorCompletion, TheStrictRefinementMovesTheAxisBackAndCompletesTheBottleBetter) {
+  scenegen::ViewParams view;
+  view.azimuth_deg = 10;
+  view.object_yaw_deg = 25;
+  const auto g = test::generate({"bottle"}, view, 21);
+  ReconstructionParams loose;
+  loose.mirror_refine_m = 0;  // the first position within the 3% budget, as before
+  const Fit before = fit(g, CompletionMethod::kMirror, loose);
+  const Fit after = fit(g, CompletionMethod::kMirror);
+  RecordProperty("shift_mm_loose", std::to_string(1000 * before.model.mirror_shift_m));
+  RecordProperty("shift_mm_refined", std::to_string(1000 * after.model.mirror_shift_m));
+  EXPECT_GT(after.model.mirror_shift_m, before.model.mirror_shift_m);
+  EXPECT_LE(after.model.mirror_shift_m, before.model.mirror_shift_m + ReconstructionParams{}.mirror_refine_m + 1e-9);
+  EXPECT_LT(after.completeness.p90, before.completeness.p90);
+}
 
 TEST(ObjectModel, FrameSitsOnTheTableAtTheObject) {
   const auto g = test::generate({"glass"}, {}, 4);

@@ -35,6 +35,10 @@ struct ReconstructionParams {
   double mirror_max_shift_m = 0.12;
   double mirror_visibility_tol_m = 0.003;
   double mirror_max_violation = 0.03;
+  /// Then up to `mirror_refine_m` further back, the first position hiding at most
+  /// `mirror_strict_violation` is taken instead, if there is one.
+  double mirror_strict_violation = 0.015;
+  double mirror_refine_m = 0.01;
   /// Inferred points closer than this to an observed point are dropped as redundant.
   double inferred_min_spacing_m = 0.004;
   /// Poisson octree depth.
