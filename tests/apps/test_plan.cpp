@@ -118,15 +118,25 @@ TEST(Plan, DepthImageAndItsPcdGiveTheSameObjectAndComparableGrasps) {
   const auto a = load(dir + "/a/grasps.json"), b = load(dir + "/b/grasps.json");
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(a["object"]["X_CO"]["position_m"][k].get<double>(), b["object"]["X_CO"]["position_m"][k].get<double>(), 0.003);
-  // The ranking is by the executed grasp, so the two top grasps need not be the same family;
-  // both must hold on the model, and the best Q among the returned ones must be comparable.
+  // The ranking is by the executed grasp, so the two top grasps need not be the same family:
+  // both must hold on the model, and the searches' best fitness (convergence.csv) must agree.
   for (const auto* r : {&a, &b}) EXPECT_TRUE((*r)["pregrasps"][0]["closed_grasp"]["force_closure"].get<bool>());
-  auto min_q = [](const nlohmann::json& r) {
-    double q = 1e9;
-    for (const auto& p : r["pregrasps"]) q = std::min(q, p["q_mm"].get<double>());
-    return q;
+  auto best_fitness = [](const std::string& csv_path) {
+    std::ifstream csv(csv_path);
+    std::string line;
+    std::getline(csv, line);  // generation,evaluations,generation_best,best_so_far,...
+    double best = 1e18;
+    while (std::getline(csv, line)) {
+      std::stringstream row(line);
+      std::string cell;
+      for (int k = 0; k < 4 && std::getline(row, cell, ','); ++k)
+        if (k == 3) best = std::min(best, std::stod(cell));
+    }
+    return best;
   };
-  EXPECT_NEAR(min_q(a), min_q(b), 10.0);
+  const double fa = best_fitness(dir + "/a/convergence.csv"), fb = best_fitness(dir + "/b/convergence.csv");
+  EXPECT_LT(fa, 100.0);
+  EXPECT_NEAR(fa, fb, 10.0);
 }
 
 TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
