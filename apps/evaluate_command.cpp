@@ -242,13 +242,8 @@ int run_evaluate(const EvaluateOptions& o) {
             std::vector<Eigen::Vector3f> seen;
             for (std::size_t i = 0; i < pts.size(); ++i)
               if (model.observed[i]) seen.push_back(pts[i]);
-            auto quantile = [](std::vector<float> d, double f) {
-              if (d.empty()) return 0.0;
-              std::sort(d.begin(), d.end());
-              return 1000.0 * d[static_cast<std::size_t>(f * static_cast<double>(d.size() - 1))];
-            };
-            observed_p50_mm = quantile(distances_to_mesh(seen, truth), 0.5);
-            model_p90_mm = quantile(distances_to_mesh(pts, truth), 0.9);
+            observed_p50_mm = 1000.0 * summarize(distances_to_mesh(seen, truth)).median;
+            model_p90_mm = 1000.0 * summarize(distances_to_mesh(pts, truth)).p90;
           }
           // --oracle: plan on the truth itself, in a frame T where the true table is z = 0.
           TriangleMesh truth_T;
@@ -297,16 +292,16 @@ int run_evaluate(const EvaluateOptions& o) {
                 potential = ev.evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
                 WrenchQualityParams wq;
                 wq.friction = o.friction;
-                auto judge = [&](const PlannedGrasp& g) {
-                  return o.oracle ? judge_on_ground_truth(hand, space, g, truth_T, Eigen::Vector4d(0, 0, 1, 0), wq)
-                                  : judge_on_ground_truth(hand, space, g, truth, table_O, wq);
-                };
+                // The truth the grasps are judged on: in T (table z = 0) when the plan was made there.
+                const TriangleMesh& judged_mesh = o.oracle ? truth_T : truth;
+                const Eigen::Vector4d judged_table = o.oracle ? Eigen::Vector4d(0, 0, 1, 0) : table_O;
+                auto judge = [&](const PlannedGrasp& g) { return judge_on_ground_truth(hand, space, g, judged_mesh, judged_table, wq); };
                 v = judge(best);
                 bool reachable = false;
+                CandidateTally& ct = cand_tally[{hand.name, cfg.name}];
                 for (std::size_t r = 0; o.all_candidates && r < plan.grasps.size(); ++r) {
                   const PlannedGrasp& g = plan.grasps[r];
                   const GroundTruthVerdict w = r == 0 ? v : judge(g);
-                  CandidateTally& ct = cand_tally[{hand.name, cfg.name}];
                   reachable = reachable || w.success();
                   ct.model_holds += g.holds();
                   ct.model_and_truth_hold += g.holds() && w.success();
@@ -316,17 +311,14 @@ int run_evaluate(const EvaluateOptions& o) {
                            << g.closed.contacts.size() << ',' << g.closed.contact_links.size() << ','
                            << w.pregrasp_collision_free << ',' << w.force_closure << ',' << w.epsilon << ',' << w.contacts << '\n';
                 }
-                if (o.all_candidates) cand_tally[{hand.name, cfg.name}].scenes_reachable += reachable;
+                ct.scenes_reachable += reachable;
                 if (o.pictures) {
                   TriangleMesh model_O = model.mesh_C;
                   model_O.transform(X_OC);
                   std::string name = hand.name + "_" + cfg.name + "_" + obj + "_p" + std::to_string(pose) + "_v" +
                                      std::to_string(view) + (v.success() ? "_holds" : "_fails") + ".png";
                   std::replace(name.begin(), name.end(), ':', '-');
-                  if (o.oracle)
-                    save_scene_picture(o.out + "/pictures/" + name, hand, best, v, truth_T, truth_T);
-                  else
-                    save_scene_picture(o.out + "/pictures/" + name, hand, best, v, model_O, truth);
+                  save_scene_picture(o.out + "/pictures/" + name, hand, best, v, o.oracle ? truth_T : model_O, judged_mesh);
                 }
               }
             }

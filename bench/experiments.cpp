@@ -291,16 +291,6 @@ int main(int argc, char** argv) {
         // random surface point, the approach within 30 deg of its inward normal, the palm 0 to
         // 60 mm off along it, a random roll and random amplitudes.
         const std::vector<Eigen::Vector3f> surface = sample_surface(mesh, 4000, 3);
-        auto normal_at = [&](const Eigen::Vector3f& p) {
-          const float h = 0.002f;
-          Eigen::Vector3f g;
-          for (int i = 0; i < 3; ++i) {
-            Eigen::Vector3f e = Eigen::Vector3f::Zero();
-            e[i] = h;
-            g[i] = truth.sdf.distance(p + e) - truth.sdf.distance(p - e);
-          }
-          return Eigen::Vector3d(g.normalized().cast<double>());
-        };
         std::uniform_real_distribution<double> U(0, 1);
         long free[2] = {0, 0}, hold[2] = {0, 0};
         for (int sampler = 0; sampler < 2; ++sampler)
@@ -309,7 +299,7 @@ int main(int argc, char** argv) {
               for (std::size_t k = 0; k < b.size(); ++k) genes[k] = b.lower[k] + (b.upper[k] - b.lower[k]) * U(rng);
             } else {
               const Eigen::Vector3f& p = surface[static_cast<std::size_t>(U(rng) * static_cast<double>(surface.size() - 1))];
-              const Eigen::Vector3d n = normal_at(p);
+              const Eigen::Vector3d n = truth.sdf.normal(p, 0.002f).cast<double>();
               Eigen::Vector3d tilt = Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5).cross(n);
               if (tilt.norm() < 1e-9) tilt = n.unitOrthogonal();
               const Eigen::Vector3d a = Eigen::AngleAxisd(M_PI / 6 * U(rng), tilt.normalized()) * (-n);

@@ -52,9 +52,8 @@ struct GraspObjective::Pool {
     const std::size_t T = ws.size();
     const std::size_t D = ev->space().dimension();
     const std::size_t begin = count * static_cast<std::size_t>(t) / T, end = count * static_cast<std::size_t>(t + 1) / T;
-    for (std::size_t k = begin; k < end; ++k) {
-      fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], extras()), out[k]);
-    }
+    const EvalExtras x = extras();
+    for (std::size_t k = begin; k < end; ++k) fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], x), out[k]);
   }
 
   void worker(int t) {
@@ -78,9 +77,8 @@ struct GraspObjective::Pool {
     out = o;
     if (workers.empty() || n < 2 * ws.size()) {  // small batches: not worth waking anyone
       const std::size_t D = ev->space().dimension();
-      for (std::size_t k = 0; k < n; ++k) {
-        fill(ev->evaluate(g + k * D, ws[0], extras()), o[k]);
-      }
+      const EvalExtras x = extras();
+      for (std::size_t k = 0; k < n; ++k) fill(ev->evaluate(g + k * D, ws[0], x), o[k]);
       return;
     }
     {

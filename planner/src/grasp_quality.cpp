@@ -90,18 +90,6 @@ bool link_touches(const Evaluator& ev, const HandState& st, int l) {
   return false;
 }
 
-Eigen::Vector3f sdf_gradient(const SignedDistanceGrid& sdf, const Eigen::Vector3f& p) {
-  const float h = 0.5f * sdf.spec().cell_m;
-  Eigen::Vector3f g;
-  for (int i = 0; i < 3; ++i) {
-    Eigen::Vector3f e = Eigen::Vector3f::Zero();
-    e[i] = h;
-    g[i] = sdf.distance(p + e) - sdf.distance(p - e);
-  }
-  const float n = g.norm();
-  return n > 0 ? Eigen::Vector3f(g / n) : Eigen::Vector3f::UnitZ();
-}
-
 }  // namespace
 
 ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& start) {
@@ -124,7 +112,6 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   Eigen::VectorXd joints(static_cast<Eigen::Index>(hand.joints.size()));
   dofs_to_joints(hand, g.dofs, joints);
   forward_kinematics_joints(hand, X_OB, joints, g.state);
-  g.state.dofs = g.dofs;
   std::vector<int> touching;
   Eigen::VectorXd before = joints;
   for (int step = 0; step < 2000; ++step) {
@@ -199,7 +186,7 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
         }
       }
       if (best >= reach) continue;
-      const Eigen::Vector3f n = sdf_gradient(sdf, at);
+      const Eigen::Vector3f n = sdf.normal(at);
       GraspContact c;
       c.p_O = (at - best * n).cast<double>();
       c.n_O = n.cast<double>();

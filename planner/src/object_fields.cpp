@@ -258,6 +258,18 @@ SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, f
     }
 }
 
+Eigen::Vector3f SignedDistanceGrid::normal(const Eigen::Vector3f& p, float step_m) const {
+  const float h = step_m > 0 ? step_m : 0.5f * spec_.cell_m;
+  Eigen::Vector3f g;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector3f e = Eigen::Vector3f::Zero();
+    e[i] = h;
+    g[i] = distance(p + e) - distance(p - e);
+  }
+  const float n = g.norm();
+  return n > 0 ? Eigen::Vector3f(g / n) : Eigen::Vector3f::UnitZ();
+}
+
 float SignedDistanceGrid::distance(const Eigen::Vector3f& p) const {
   const Eigen::Vector3f u = (p - spec_.origin) / spec_.cell_m;
   const Eigen::Vector3f top = (spec_.dims - Eigen::Vector3i::Ones()).cast<float>();

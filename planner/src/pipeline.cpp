@@ -8,6 +8,20 @@
 
 namespace graspga {
 
+namespace {
+
+/// The seed of run k of a restarted search: run 0 keeps the user's seed, the others a
+/// splitmix64 mix of (seed, k).
+std::uint64_t run_seed(std::uint64_t seed, int k) {
+  if (k == 0) return seed;
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
 PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   using Clock = std::chrono::steady_clock;
   PlanOutcome out;
@@ -16,59 +30,48 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   GaParams ga = req.ga;
   if (req.rank_by_epsilon) ga.best_list_size = std::max(ga.best_list_size, req.epsilon_candidates);
   const int runs = std::max(1, req.restarts);
-  std::vector<Candidate> candidates;
-  if (runs == 1) {
-    out.search = make_optimizer(req.planner, ga)->run(objective, req.stop, req.seed, req.progress);
-    candidates = out.search.best_list;
-    candidates.push_back(out.search.best);
-  } else {
-    Termination part = req.stop;
-    part.max_evaluations = req.stop.max_evaluations / runs;
-    part.max_generations = req.stop.max_generations / runs;
-    part.max_seconds = req.stop.max_seconds / runs;
-    std::vector<std::vector<Candidate>> per_run;
-    for (int k = 0; k < runs; ++k) {
-      // splitmix64 of (seed, k): run 0 keeps the user's seed.
-      std::uint64_t z = req.seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k);
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      const std::uint64_t seed = k == 0 ? req.seed : z ^ (z >> 31);
-      const std::int64_t offset = out.search.evaluations, gen_offset = out.search.generations;
-      ProgressCallback progress;
-      if (req.progress)
-        progress = [&, offset, gen_offset](const HistoryRow& row) {
-          HistoryRow r = row;
-          r.evaluations += offset;
-          r.generation += gen_offset;
-          req.progress(r);
-        };
-      OptimizerResult r = make_optimizer(req.planner, ga)->run(objective, part, seed, progress);
-      for (auto& h : r.history) {
-        h.evaluations += offset;
-        h.generation += gen_offset;
-        out.search.history.push_back(h);
-      }
-      if (k == 0 || r.best.fitness < out.search.best.fitness) out.search.best = r.best;
-      per_run.push_back(r.best_list);
-      per_run.back().insert(per_run.back().begin(), r.best);
-      out.search.evaluations += r.evaluations;
-      out.search.generations += r.generations;
-      out.search.seconds += r.seconds;
-      out.search.status = r.status;
-      out.search.planner = r.planner;
+  Termination part = req.stop;
+  part.max_evaluations = req.stop.max_evaluations / runs;
+  part.max_generations = req.stop.max_generations / runs;
+  part.max_seconds = req.stop.max_seconds / runs;
+  std::vector<std::vector<Candidate>> per_run;  // each run's best, then its best list
+  for (int k = 0; k < runs; ++k) {
+    const std::int64_t offset = out.search.evaluations, gen_offset = out.search.generations;
+    ProgressCallback progress;
+    if (req.progress)
+      progress = [&, offset, gen_offset](const HistoryRow& row) {
+        HistoryRow r = row;
+        r.evaluations += offset;
+        r.generation += gen_offset;
+        req.progress(r);
+      };
+    OptimizerResult r = make_optimizer(req.planner, ga)->run(objective, part, run_seed(req.seed, k), progress);
+    for (auto& h : r.history) {
+      h.evaluations += offset;
+      h.generation += gen_offset;
+      out.search.history.push_back(h);
     }
-    // Round robin over the runs, so that every run's best candidates are examined.
-    for (std::size_t i = 0;; ++i) {
-      bool any = false;
-      for (const auto& list : per_run)
-        if (i < list.size()) {
-          candidates.push_back(list[i]);
-          any = true;
-        }
-      if (!any) break;
-    }
-    out.search.best_list = candidates;
+    if (k == 0 || r.best.fitness < out.search.best.fitness) out.search.best = r.best;
+    per_run.push_back(r.best_list);
+    per_run.back().insert(per_run.back().begin(), r.best);
+    out.search.evaluations += r.evaluations;
+    out.search.generations += r.generations;
+    out.search.seconds += r.seconds;
+    out.search.status = r.status;
+    out.search.planner = r.planner;
   }
+  // Round robin over the runs, so that every run's best candidates are examined.
+  std::vector<Candidate> candidates;
+  for (std::size_t i = 0;; ++i) {
+    bool any = false;
+    for (const auto& list : per_run)
+      if (i < list.size()) {
+        candidates.push_back(list[i]);
+        any = true;
+      }
+    if (!any) break;
+  }
+  out.search.best_list = candidates;
   const auto t1 = Clock::now();
   const std::size_t examine = req.rank_by_epsilon ? std::max<std::size_t>(req.top, req.epsilon_candidates) : req.top;
   out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm, runs == 1);

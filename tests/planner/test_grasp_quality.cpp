@@ -13,6 +13,26 @@
 namespace graspga {
 namespace {
 
+/// The parallel gripper and a 40 x 40 x 100 mm box standing on the table at `offset_m`, with
+/// an evaluator on them (the paper's space). Build it in place: `ev` refers to the members.
+struct GripperAndBox {
+  explicit GripperAndBox(const Eigen::Vector3f& offset_m = Eigen::Vector3f::Zero())
+      : hand(load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml")),
+        box(shifted(scenegen::make_box(0.04f, 0.04f, 0.1f), offset_m)),
+        obj(make_object_geometry(sample_surface(box, 3000, 1), box)),
+        space(SearchSpace::paper(hand)),
+        ev(hand, obj, space) {}
+  static TriangleMesh shifted(TriangleMesh m, const Eigen::Vector3f& t) {
+    m.transform(Eigen::Isometry3f(Eigen::Translation3f(t)));
+    return m;
+  }
+  HandModel hand;
+  TriangleMesh box;
+  ObjectGeometry obj;
+  SearchSpace space;
+  Evaluator ev;
+};
+
 /// Contacts on the unit sphere at the given outward directions.
 std::vector<GraspContact> on_sphere(const std::vector<Eigen::Vector3d>& dirs) {
   std::vector<GraspContact> out;
@@ -117,11 +137,9 @@ TEST(WrenchQuality, SymmetricSphereGraspsHaveClosureWithTheRightEpsilon) {
 }
 
 TEST(AutoGrasp, ParallelGripperClosesOnABoxAndHolds) {
-  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
-  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);  // 4 cm wide, 10 cm tall
-  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
-  const SearchSpace space = SearchSpace::paper(hand);
-  const Evaluator ev(hand, obj, space);
+  const GripperAndBox scene;  // the box 4 cm wide, 10 cm tall
+  const HandModel& hand = scene.hand;
+  const Evaluator& ev = scene.ev;
   // Fingertips at mid-height, approaching from above, fingers along y across the box.
   const Eigen::Isometry3d X_OA = Eigen::Translation3d(0, 0, 0.06) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
   Eigen::VectorXd open(1);
@@ -170,17 +188,16 @@ TEST(AutoGrasp, BarrettBreakAwayWrapsTheDistalLinksOnceTheProximalLinksAreBlocke
 }
 
 TEST(AutoGrasp, CompliantGripperFingersEachStopAtTheirOwnContact) {
-  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
+  const GripperAndBox scene(Eigen::Vector3f(0, 0.01f, 0));  // the box 10 mm off the gripper's centre
+  const HandModel& hand = scene.hand;
+  const ObjectGeometry& obj = scene.obj;
   ASSERT_TRUE(hand.dofs[0].compliant);
   HandModel rigid = hand;
   rigid.dofs[0].compliant = false;
-  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);
-  box.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0.01f, 0)));  // 10 mm off the gripper's centre
-  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
   const Eigen::Isometry3d X_OA = Eigen::Translation3d(0, 0, 0.06) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
   Eigen::VectorXd open(1);
   open << 0.04;
-  const ClosedGrasp g = close_hand(Evaluator(hand, obj, SearchSpace::paper(hand)), X_OA * hand.X_BA.inverse(), open);
+  const ClosedGrasp g = close_hand(scene.ev, X_OA * hand.X_BA.inverse(), open);
   const ClosedGrasp r = close_hand(Evaluator(rigid, obj, SearchSpace::paper(rigid)), X_OA * hand.X_BA.inverse(), open);
   EXPECT_EQ(r.contact_links.size(), 1u);  // the nearer finger touches and the gripper stops
   EXPECT_EQ(g.contact_links.size(), 2u);  // each finger goes on to its own face
@@ -247,11 +264,10 @@ TEST(PotentialWrenchSpace, OneSidedOrTooFewContactsAreNot) {
 }
 
 TEST(PotentialWrenchSpace, EvaluatorComputesItOnlyWhenAsked) {
-  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
-  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);
-  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
-  const SearchSpace space = SearchSpace::paper(hand);
-  const Evaluator ev(hand, obj, space);
+  const GripperAndBox scene;
+  const HandModel& hand = scene.hand;
+  const SearchSpace& space = scene.space;
+  const Evaluator& ev = scene.ev;
   EvalWorkspace ws = ev.make_workspace();
   // The gripper straddling the box at mid-height, pads open 2 mm beyond its faces: the pads'
   // contacts face each other across the box and are near, so their potential grasp holds.
@@ -269,11 +285,9 @@ TEST(PotentialWrenchSpace, EvaluatorComputesItOnlyWhenAsked) {
 }
 
 TEST(Execution, StandoffIsClearAndTheApproachComesBackToTheObject) {
-  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/parallel.yaml");
-  TriangleMesh box = scenegen::make_box(0.04f, 0.04f, 0.1f);
-  const ObjectGeometry obj = make_object_geometry(sample_surface(box, 3000, 1), box);
-  const SearchSpace space = SearchSpace::paper(hand);
-  const Evaluator ev(hand, obj, space);
+  const GripperAndBox scene;
+  const HandModel& hand = scene.hand;
+  const Evaluator& ev = scene.ev;
   // From above, fingers across the box, 10 mm higher than needed.
   const Eigen::Isometry3d X_OA = Eigen::Translation3d(0, 0, 0.07) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
   const Eigen::Isometry3d X_OB = X_OA * hand.X_BA.inverse();

@@ -66,6 +66,9 @@ class SignedDistanceGrid {
   /// Signed distance in metres (outside the grid: the distance to the grid box plus the
   /// boundary value, an over-estimate that is always positive there).
   float distance(const Eigen::Vector3f& p) const;
+  /// The outward unit normal at p: the distance's central differences `step_m` apart (half a
+  /// cell when 0); +z where they vanish.
+  Eigen::Vector3f normal(const Eigen::Vector3f& p, float step_m = 0) const;
   const GridSpec& spec() const { return spec_; }
   /// Subtracts offset_m(cell centre) from every sample (set-up only): a positive offset
   /// grows the obstacle there.
