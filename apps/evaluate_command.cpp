@@ -72,16 +72,6 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
 
 namespace {
 
-TriangleMesh object_mesh(const std::string& name, const std::string& ycb) {
-  if (name == "mustard" || name == "gelatin") {
-    const std::string file = ycb + "/" + (name == "mustard" ? "mustard_bottle" : "gelatin_box") + "/textured_simple_reoriented.obj";
-    if (!fs::is_regular_file(file))
-      throw Error(ExitCode::kBadInput, file + ": YCB mesh not found (give --ycb, or leave " + name + " out of --objects)");
-    return load_obj(file);
-  }
-  return scenegen::make_sample_object(name);
-}
-
 /// Left: the pregrasp with the model (grey) and the truth (blue); right: the hand closed on
 /// the truth. Both in the model's object frame O.
 void save_scene_picture(const std::string& path, const HandModel& hand, const PlannedGrasp& p,
@@ -206,7 +196,7 @@ int run_evaluate(const EvaluateOptions& o) {
   for (const auto& hand_name : o.hands) {
     const HandModel hand = load_hand(find_hand(hand_name));
     for (const auto& obj : o.objects) {
-      const TriangleMesh mesh = object_mesh(obj, ycb);
+      const TriangleMesh mesh = scenegen::benchmark_object_mesh(obj, ycb);
       for (int pose = 0; pose < o.poses; ++pose)
         for (int view = 0; view < o.views; ++view) {
           scenegen::ViewParams vp = scenegen::sample_view(o.seed + static_cast<std::uint64_t>(pose), view + 1);

@@ -5,13 +5,14 @@
 #include <vector>
 
 #include "graspga/planner/pipeline.hpp"
+#include "graspga/scenegen/scenegen.hpp"
 
 namespace graspga::app {
 
 struct EvaluateOptions {
   std::vector<std::string> hands{"barrett"};
   std::vector<std::string> configs{"paper", "q:epsilon", "closure:epsilon"};
-  std::vector<std::string> objects{"glass", "saucer", "toothpaste", "bottle", "mustard", "gelatin"};
+  std::vector<std::string> objects = scenegen::benchmark_object_names();
   std::string ycb_dir;
   int poses = 2, views = 2;
   std::int64_t evaluations = 100000;

@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "graspga/perception/camera.hpp"
+#include "graspga/perception/errors.hpp"
 #include "graspga/perception/plot.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/planner/collision_checker.hpp"
@@ -265,15 +266,18 @@ int main(int argc, char** argv) {
     csv << "hand,object,sampler,samples,collision_free,hold,hold_share_of_collision_free\n";
     const std::string ycb = std::string(GRASPGA_SOURCE_DIR) + "/../shared/data/ycb";
     std::vector<std::pair<std::string, TriangleMesh>> objects;
-    for (const auto& name : scenegen::sample_object_names()) objects.emplace_back(name, scenegen::make_sample_object(name));
-    for (const auto& [name, file] : {std::pair<std::string, std::string>{"mustard", "mustard_bottle"}, {"gelatin", "gelatin_box"}})
-      if (fs::exists(ycb + "/" + file + "/textured_simple_reoriented.obj")) {
-        TriangleMesh m = load_obj(ycb + "/" + file + "/textured_simple_reoriented.obj");
-        float zmin = 1e9f;
-        for (const auto& v : m.vertices) zmin = std::min(zmin, v.z());
-        m.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, -zmin)));
-        objects.emplace_back(name, m);
+    for (const auto& name : scenegen::benchmark_object_names()) {
+      TriangleMesh m;
+      try {
+        m = scenegen::benchmark_object_mesh(name, ycb);
+      } catch (const Error&) {
+        continue;  // a YCB mesh that is not there
       }
+      float zmin = 1e9f;  // on the table (z = 0)
+      for (const auto& v : m.vertices) zmin = std::min(zmin, v.z());
+      m.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, -zmin)));
+      objects.emplace_back(name, m);
+    }
     for (const std::string hname : {"barrett", "human", "parallel"}) {
       const HandModel hand = load_hand(hand_file(hname));
       for (const auto& [oname, mesh] : objects) {

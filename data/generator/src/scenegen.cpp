@@ -18,6 +18,21 @@ const std::vector<std::string>& sample_object_names() {
   return names;
 }
 
+const std::vector<std::string>& benchmark_object_names() {
+  static const std::vector<std::string> names{"glass", "saucer", "toothpaste", "bottle", "mustard", "gelatin"};
+  return names;
+}
+
+TriangleMesh benchmark_object_mesh(const std::string& name, const std::string& ycb) {
+  if (name == "mustard" || name == "gelatin") {
+    const std::string file = ycb + "/" + (name == "mustard" ? "mustard_bottle" : "gelatin_box") + "/textured_simple_reoriented.obj";
+    if (!std::filesystem::is_regular_file(file))
+      throw Error(ExitCode::kBadInput, file + ": YCB mesh not found (give --ycb, or leave " + name + " out of --objects)");
+    return load_obj(file);
+  }
+  return make_sample_object(name);
+}
+
 TriangleMesh make_sample_object(const std::string& name) {
   using V = Eigen::Vector2f;
   if (name == "glass")  // tumbler: 64 mm base, 72 mm rim, 120 mm tall, 3 mm wall, 12 mm foot

@@ -23,6 +23,13 @@ using graspga::make_revolution;
 /// (70 mm x 240 mm). Base on z = 0, axis along z. @throws Error(kUsage) for another name.
 TriangleMesh make_sample_object(const std::string& name);
 const std::vector<std::string>& sample_object_names();
+/// The benchmark's objects (`graspga evaluate`): the sample objects, then the YCB mustard
+/// bottle and gelatin box.
+const std::vector<std::string>& benchmark_object_names();
+/// A benchmark object's mesh in its own frame: a sample object, or "mustard" / "gelatin"
+/// read from `ycb_dir` (mustard_bottle/, gelatin_box/ textured_simple_reoriented.obj).
+/// @throws Error(kBadInput) when a YCB mesh is missing, Error(kUsage) for an unknown name.
+TriangleMesh benchmark_object_mesh(const std::string& name, const std::string& ycb_dir);
 
 struct SceneObject {
   std::string name;
