@@ -57,6 +57,13 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
   cmd->add_option("--robust-shift", o.robust_shift_mm, "with epsilon ranking: re-execute the best grasps from starts "
                                                       "shifted this much sideways and prefer those that still hold, mm; 0: off")
       ->capture_default_str();
+  cmd->add_option("--refine", o.refine, "with epsilon ranking: refine the best N executed grasps by a hill climb "
+                                       "on the model (perturbed, executed again, kept when closer to holding); 0: off")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--refine-steps", o.refine_steps, "steps of each refinement hill climb")->capture_default_str()
+      ->check(CLI::Range(0, 10000));
+  cmd->add_option("--refine-sigma", o.refine_sigma, "refinement step: standard deviation as a fraction of each gene's range")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--clearance", o.clearance_mm, "distance the hand keeps from the object model and the table while "
                                                  "searching and closing, mm")->capture_default_str();
   cmd->add_option("--out", o.out, "output folder: results.csv and summary.md")->capture_default_str();
@@ -141,6 +148,9 @@ int run_evaluate(const EvaluateOptions& o) {
   common.standoff_m = 0.001 * o.standoff_mm;
   common.restarts = o.restarts;
   common.robust_shift_m = 0.001 * o.robust_shift_mm;
+  common.refine_candidates = static_cast<std::size_t>(o.refine);
+  common.refine_steps = o.refine_steps;
+  common.refine_sigma = o.refine_sigma;
   common.wrench.friction = o.friction;
   std::vector<Config> configs;
   for (const auto& c : o.configs) {

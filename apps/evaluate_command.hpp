@@ -28,6 +28,9 @@ struct EvaluateOptions {
   int restarts = PlanRequest{}.restarts;
   double hidden_margin_mm = 0;
   double robust_shift_mm = 0;
+  int refine = static_cast<int>(PlanRequest{}.refine_candidates);
+  int refine_steps = PlanRequest{}.refine_steps;
+  double refine_sigma = PlanRequest{}.refine_sigma;
   double closure_opposition_mm = 0;
   std::string out = "out/evaluate";
   bool quiet = false;

@@ -70,6 +70,10 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
       ->capture_default_str()->check(CLI::Range(0.0, 200.0));
   cmd->add_option("--restarts", o.restarts, "independent GA runs sharing the budget, their candidates pooled")
       ->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--refine", o.refine, "with --rank-by epsilon: the best N executed grasps are refined on the model by a "
+                                       "hill climb (perturbed, executed again, kept when closer to holding); 0: off")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--refine-steps", o.refine_steps, "steps of each refinement")->capture_default_str()->check(CLI::Range(0, 10000));
   cmd->add_option("--hidden-margin", o.hidden_margin_mm, "extra distance the search keeps from the model's inferred "
                                                          "(unseen) side, mm")
       ->capture_default_str()->check(CLI::Range(0.0, 50.0));
@@ -146,7 +150,8 @@ int run_plan(PlanOptions& o) {
   if (!o.config.empty()) apply_config_file(*o.command, o.config);
   if (o.paper) {
     const std::pair<const char*, const char*> preset[] = {{"--objective", "q"},  {"--rank-by", "q"},  {"--space", "paper"},
-                                                         {"--clearance", "1"}, {"--standoff", "0"}, {"--restarts", "1"}};
+                                                         {"--clearance", "1"}, {"--standoff", "0"}, {"--restarts", "1"},
+                                                         {"--refine", "0"}};
     for (const auto& [name, value] : preset) {
       CLI::Option* opt = o.command->get_option(name);
       if (opt->count() > 0) continue;
@@ -205,6 +210,8 @@ int run_plan(PlanOptions& o) {
   req.objective.closure_weight_mm = o.closure_weight_mm;
   req.standoff_m = 0.001 * o.standoff_mm;
   req.restarts = o.restarts;
+  req.refine_candidates = static_cast<std::size_t>(o.refine);
+  req.refine_steps = o.refine_steps;
   req.wrench.friction = o.friction;
   const std::int64_t budget = stop.max_evaluations ? stop.max_evaluations : stop.max_generations * (o.population + 2);
   ProgressBar bar(!o.quiet, budget);
@@ -236,7 +243,7 @@ int run_plan(PlanOptions& o) {
                {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
   j["planner"] = {{"name", result.planner}, {"objective", to_string(req.objective.kind)}, {"rank_by", o.rank_by}, {"seed", o.seed}, {"threads", threads}, {"population", o.population},
                   {"p_crossover", o.p_crossover}, {"p_mutation", o.p_mutation}, {"space", o.space},
-                  {"restarts", o.restarts}, {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
+                  {"restarts", o.restarts}, {"refine", o.refine}, {"refine_steps", o.refine_steps}, {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
                   {"clearance_m", 0.001 * o.clearance_mm},
                   {"budget", {{"evaluations", stop.max_evaluations}, {"generations", stop.max_generations}, {"seconds", stop.max_seconds}}},
                   {"status", to_string(result.status)}, {"evaluations", result.evaluations}, {"generations", result.generations}};

@@ -53,7 +53,7 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
       ->delimiter(',')->expected(2);
   cmd.add_option("--completion", o.completion, "unseen side: mirror (half turn about a vertical axis) or none")
       ->capture_default_str();
-  cmd.add_option("--mesh", o.mesh, "object mesh: hull (closed, convex), poisson (closed), greedy (open)")
+  cmd.add_option("--mesh", o.mesh, "object mesh: hull (closed, convex), heightfield (closed, follows a dished top), poisson (closed), greedy (open)")
       ->capture_default_str();
 }
 

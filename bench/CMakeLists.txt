@@ -3,6 +3,7 @@ target_link_libraries(bench_segmentation PRIVATE graspga_scenegen graspga_recons
 
 add_executable(eval_reconstruction eval_reconstruction.cpp)
 target_link_libraries(eval_reconstruction PRIVATE graspga_scenegen graspga_reconstruction graspga_perception)
+target_compile_definitions(eval_reconstruction PRIVATE GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_evaluation bench_evaluation.cpp)
 target_link_libraries(bench_evaluation PRIVATE graspga_planner graspga_scenegen benchmark::benchmark)

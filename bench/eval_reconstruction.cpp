@@ -1,9 +1,11 @@
 // Reconstruction quality on the generated scenes: distance between the object model's mesh
-// and the ground-truth mesh, per mesh method and completion. Prints a markdown table.
-// Run: build/bin/eval_reconstruction [views=3]
+// and the ground-truth mesh, per mesh method and completion. Prints a markdown table. The
+// YCB objects are included when ../shared/data/ycb is beside the source tree.
+// Run: build/bin/eval_reconstruction [views=3] [mesh method: all when not given]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "graspga/perception/camera.hpp"
@@ -17,8 +19,12 @@ int main(int argc, char** argv) {
   const int views = argc > 1 ? std::atoi(argv[1]) : 3;
   std::printf("| object | mesh | completion | accuracy median / p90 mm | completeness median / p90 mm | closed | ms |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
-  for (const auto& name : scenegen::sample_object_names()) {
-    for (MeshMethod mesh : {MeshMethod::kConvexHull, MeshMethod::kPoisson, MeshMethod::kGreedy})
+  const std::string ycb = std::string(GRASPGA_SOURCE_DIR) + "/../shared/data/ycb";
+  for (const auto& name : scenegen::benchmark_object_names()) {
+    if ((name == "mustard" || name == "gelatin") && !std::filesystem::is_directory(ycb)) continue;
+    const TriangleMesh object_mesh = scenegen::benchmark_object_mesh(name, ycb);
+    for (MeshMethod mesh : {MeshMethod::kConvexHull, MeshMethod::kHeightField, MeshMethod::kPoisson, MeshMethod::kGreedy}) {
+      if (argc > 2 && std::string(argv[2]) != to_string(mesh)) continue;
       for (CompletionMethod comp : {CompletionMethod::kNone, CompletionMethod::kMirror}) {
         std::vector<float> acc, cpl;
         double ms = 0;
@@ -28,7 +34,7 @@ int main(int argc, char** argv) {
           vp.azimuth_deg = -20 + 20 * v;
           vp.elevation_deg = 35 + 10 * v;
           vp.object_yaw_deg = 15 * v;
-          auto spec = scenegen::make_tabletop_scene({name}, vp, 100 + v);
+          auto spec = scenegen::make_tabletop_scene({{name, object_mesh}}, vp, 100 + v);
           auto r = scenegen::render(spec);
           const Cloud cloud = depth_to_cloud(r.depth, spec.K);
           const Scene s = segment_scene(cloud, {});
@@ -55,6 +61,7 @@ int main(int argc, char** argv) {
                     to_string(comp), 1000 * A.median, 1000 * A.p90, 1000 * C.median, 1000 * C.p90,
                     closed ? "yes" : "no", ms / views);
       }
+    }
   }
   return 0;
 }

@@ -36,16 +36,18 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
   char options[] = "qhull Qt FA";
   const int rc = qh_new_qhull(qh, 6, q.wrenches, w.data(), False, options, nullptr, devnull);
   if (rc == 0) {
-    double eps = std::numeric_limits<double>::infinity();
+    double eps = std::numeric_limits<double>::infinity(), beyond = 0;
     bool inside = true;
     facetT* facet;
     FORALLfacets {
       if (facet->offset >= 0) inside = false;  // the origin is on or beyond this facet
       eps = std::min(eps, -facet->offset);
+      beyond = std::max(beyond, facet->offset);
     }
     q.volume = qh->totvol;
     q.force_closure = inside && eps > 1e-9;
     q.epsilon = q.force_closure ? eps : 0.0;
+    q.margin = q.force_closure ? eps : -beyond;
   }
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;

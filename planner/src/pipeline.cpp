@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <random>
+#include <thread>
 #include <tuple>
 
 #include "graspga/planner/collision_checker.hpp"
@@ -18,6 +21,54 @@ std::uint64_t run_seed(std::uint64_t seed, int k) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+
+/// How close an executed grasp is to holding, for the refinement's hill climb: grasps that
+/// hold beat those that do not; then a start clear of the model; then the signed margin of
+/// its wrench space (epsilon when it holds, minus the origin's distance beyond the hull
+/// otherwise), and -10 for a closed hand that collides.
+std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
+  return {g.holds(), g.start.clear, g.closed_collision_free ? g.quality.margin : -10.0};
+}
+
+/// PlanRequest::refine_candidates: each of the first grasps gets its own hill climb with its
+/// own random stream, so the result does not depend on the thread count.
+void refine_executed(const Evaluator& ev, const GraspObjective& objective, const CollisionChecker& fcl,
+                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req,
+                     const std::function<PlannedGrasp(Pregrasp&&)>& execute) {
+  const GeneBounds& b = objective.bounds();
+  const std::size_t n = std::min(grasps.size(), req.refine_candidates);
+  auto climb = [&](std::size_t i, EvalWorkspace& ws) {
+    std::mt19937_64 rng(run_seed(req.seed, 1000 + static_cast<int>(i)));
+    std::normal_distribution<double> normal(0.0, 1.0);
+    PlannedGrasp& best = grasps[i];
+    auto best_key = closeness(best);
+    for (int step = 0; step < req.refine_steps; ++step) {
+      std::vector<double> genes = best.pregrasp.genes;
+      for (std::size_t k = 0; k < genes.size(); ++k) genes[k] += req.refine_sigma * (b.upper[k] - b.lower[k]) * normal(rng);
+      objective.repair(genes.data());
+      Pregrasp p;
+      if (make_pregrasp(ev, fcl, ws, genes, req.max_q_mm, p) != PregraspCheck::kOk) continue;
+      PlannedGrasp g = execute(std::move(p));
+      const auto key = closeness(g);
+      if (key > best_key) {
+        g.refined_steps = best.refined_steps + 1;
+        best = std::move(g);
+        best_key = key;
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, req.threads)));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      EvalWorkspace ws = ev.make_workspace();
+      for (std::size_t i = t; i < n; i += threads) climb(i, ws);
+    });
+  EvalWorkspace ws = ev.make_workspace();
+  for (std::size_t i = 0; i < n; i += threads) climb(i, ws);
+  for (auto& th : pool) th.join();
 }
 
 }  // namespace
@@ -77,7 +128,7 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm, runs == 1);
   const CollisionChecker fcl(ev.hand(), ev.object().mesh_O);
   const double radius = std::max(ev.object().radius_m, 1e-3);
-  for (auto& p : out.selection.pregrasps) {
+  auto execute = [&](Pregrasp&& p) {
     PlannedGrasp g;
     if (req.standoff_m > 0) {
       g.start = make_standoff(ev, p.X_OB, p.dofs, req.standoff_m, req.standoff_clearance_m);
@@ -92,8 +143,9 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
     g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, radius, req.wrench);
     g.closed_collision_free = !fcl.check(g.closed.state).any();
     g.pregrasp = std::move(p);
-    out.grasps.push_back(std::move(g));
-  }
+    return g;
+  };
+  for (auto& p : out.selection.pregrasps) out.grasps.push_back(execute(std::move(p)));
   out.selection.pregrasps.clear();  // moved into grasps
   if (req.rank_by_epsilon) {
     // Grasps that hold on the model first; among them those whose start is clear of the
@@ -106,6 +158,10 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
       return ka != kb ? ka > kb : a.pregrasp.q_mm < b.pregrasp.q_mm;
     };
     std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    if (req.refine_candidates > 0 && req.refine_steps > 0) {
+      refine_executed(ev, objective, fcl, out.grasps, req, execute);
+      std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    }
     if (req.robust_shift_m > 0) {
       for (std::size_t i = 0; i < out.grasps.size() && i < req.robust_candidates; ++i) {
         PlannedGrasp& g = out.grasps[i];

@@ -167,6 +167,181 @@ void compute_frame(ObjectModel& m) {
   m.radius_m = r;
 }
 
+/// The vertical extent [lower, upper] of a closed convex mesh (outward triangles) at (x, y).
+struct ConvexColumns {
+  explicit ConvexColumns(const TriangleMesh& hull) {
+    for (const auto& t : hull.triangles) {
+      const Eigen::Vector3f& a = hull.vertices[static_cast<std::size_t>(t[0])];
+      const Eigen::Vector3f n = (hull.vertices[static_cast<std::size_t>(t[1])] - a).cross(hull.vertices[static_cast<std::size_t>(t[2])] - a);
+      if (n.norm() < 1e-12f) continue;
+      planes.emplace_back(n.normalized(), a);
+    }
+  }
+  /// Inside means n . (p - a) <= 0 for every plane; solved for z on the vertical line.
+  std::pair<float, float> at(float x, float y) const {
+    float lo = -1e9f, hi = 1e9f;
+    for (const auto& [n, a] : planes) {
+      if (std::abs(n.z()) < 1e-6f) continue;  // a vertical facet bounds x, y only
+      const float z = a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
+      if (n.z() > 0) hi = std::min(hi, z);
+      else lo = std::max(lo, z);
+    }
+    return {lo, hi};
+  }
+  std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> planes;
+};
+
+/// The solid between the table (z = 0 in O) and the top of the points, over a footprint that
+/// is star-shaped about O's origin: `sectors` angular sectors, each reaching as far as its
+/// farthest point, and `rings` rings over each sector scaled to its reach. The top's height
+/// comes from a square grid of `cell`: the highest point in each cell. With `hull` (the points' convex hull in O) the solid is cut
+/// to it: its top is never above the hull and its underside follows the hull's (a rim's
+/// underside slopes as the hull's does instead of dropping to the table), except where the
+/// hull's underside is within `ground_band` of the table: there no points can be seen (the
+/// segmentation's height band), and the solid reaches down to the table. Closed,
+/// outward-oriented, in O.
+TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int sectors, int rings, float cell,
+                               const TriangleMesh* hull, float ground_band) {
+  const int S = sectors, N = rings;
+  const float two_pi = 2.f * static_cast<float>(M_PI);
+  auto sector_of = [&](const Eigen::Vector3f& p) {
+    const float t = std::atan2(p.y(), p.x()) + static_cast<float>(M_PI);
+    return std::clamp(static_cast<int>(std::floor(t / two_pi * static_cast<float>(S))), 0, S - 1);
+  };
+  // Reach of each sector: its farthest point, empty sectors interpolated, then a circular
+  // median of three (one stray point does not push a wall out).
+  std::vector<float> reach(static_cast<std::size_t>(S), -1.f);
+  for (const auto& p : pts_O) {
+    float& r = reach[static_cast<std::size_t>(sector_of(p))];
+    r = std::max(r, std::hypot(p.x(), p.y()));
+  }
+  if (std::none_of(reach.begin(), reach.end(), [](float r) { return r > 0; })) return {};
+  std::vector<float> filled = reach;
+  for (int j = 0; j < S; ++j) {
+    if (reach[static_cast<std::size_t>(j)] > 0) continue;
+    int a = 1, b = 1;  // nearest non-empty sectors before and after
+    while (reach[static_cast<std::size_t>((j - a + S) % S)] <= 0) ++a;
+    while (reach[static_cast<std::size_t>((j + b) % S)] <= 0) ++b;
+    const float ra = reach[static_cast<std::size_t>((j - a + S) % S)], rb = reach[static_cast<std::size_t>((j + b) % S)];
+    filled[static_cast<std::size_t>(j)] = ra + (rb - ra) * static_cast<float>(a) / static_cast<float>(a + b);
+  }
+  for (int j = 0; j < S; ++j) {
+    float v[3] = {filled[static_cast<std::size_t>((j + S - 1) % S)], filled[static_cast<std::size_t>(j)],
+                  filled[static_cast<std::size_t>((j + 1) % S)]};
+    std::sort(v, v + 3);
+    reach[static_cast<std::size_t>(j)] = std::max(v[1], 1e-3f);
+  }
+  // Heights: the highest point in each cell of a square grid (`cell` wide); empty cells take
+  // the mean of their filled neighbours, repeatedly; a vertex's height is the bilinear
+  // interpolation of the cells' at its place.
+  Eigen::Vector2f lo2(1e9f, 1e9f);
+  for (const auto& p : pts_O) lo2 = lo2.cwiseMin(p.head<2>());
+  lo2 -= Eigen::Vector2f::Constant(2 * cell);
+  Eigen::Vector2i dims(1, 1);
+  for (const auto& p : pts_O)
+    dims = dims.cwiseMax(((p.head<2>() - lo2) / cell).array().floor().cast<int>().matrix() + Eigen::Vector2i(3, 3));
+  std::vector<float> h(static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()), -1.f);
+  auto cell_at = [&](int x, int y) -> float& {
+    return h[static_cast<std::size_t>(std::clamp(y, 0, dims.y() - 1)) * static_cast<std::size_t>(dims.x()) +
+             static_cast<std::size_t>(std::clamp(x, 0, dims.x() - 1))];
+  };
+  for (const auto& p : pts_O) {
+    const Eigen::Vector2i c = ((p.head<2>() - lo2) / cell).array().floor().cast<int>();
+    float& z = cell_at(c.x(), c.y());
+    z = std::max(z, p.z());
+  }
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<float> next = h;
+    for (int y = 0; y < dims.y(); ++y)
+      for (int x = 0; x < dims.x(); ++x) {
+        if (cell_at(x, y) >= 0) continue;
+        float sum = 0;
+        int n = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= dims.x() || yy >= dims.y() || cell_at(xx, yy) < 0) continue;
+            sum += cell_at(xx, yy);
+            ++n;
+          }
+        if (n > 0) {
+          next[static_cast<std::size_t>(y) * static_cast<std::size_t>(dims.x()) + static_cast<std::size_t>(x)] = sum / static_cast<float>(n);
+          changed = true;
+        }
+      }
+    h.swap(next);
+  }
+  auto height = [&](float x, float y) {
+    const float u = (x - lo2.x()) / cell - 0.5f, v = (y - lo2.y()) / cell - 0.5f;
+    const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+    const float tx = u - static_cast<float>(x0), ty = v - static_cast<float>(y0);
+    const float z = (cell_at(x0, y0) * (1 - tx) + cell_at(x0 + 1, y0) * tx) * (1 - ty) +
+                    (cell_at(x0, y0 + 1) * (1 - tx) + cell_at(x0 + 1, y0 + 1) * tx) * ty;
+    return std::max(0.f, z);
+  };
+  // Vertices: the top (centre, then rings 1..N), the underside (the same), each ring's
+  // vertex straight above the other's.
+  const ConvexColumns columns = hull ? ConvexColumns(*hull) : ConvexColumns(TriangleMesh{});
+  TriangleMesh m;
+  std::vector<float> under;
+  auto open_column = [&](float x, float y) {
+    const auto [lo, hi] = columns.at(x, y);
+    return hi >= std::max(0.f, lo);
+  };
+  const bool cut = hull && open_column(0.f, 0.f);  // the footprint's centre inside the hull
+  auto add = [&](float x, float y) {
+    float lo = 0.f;
+    if (cut) {
+      if (!open_column(x, y)) {  // outside the hull's footprint: pulled in to its edge
+        float a = 0.f, b = 1.f;
+        for (int it = 0; it < 12; ++it) {
+          const float c = 0.5f * (a + b);
+          (open_column(c * x, c * y) ? a : b) = c;
+        }
+        x *= a;
+        y *= a;
+      }
+    }
+    float hi = height(x, y);
+    if (cut) {
+      const auto [hl, hh] = columns.at(x, y);
+      lo = hl > ground_band ? hl : 0.f;
+      hi = std::min(hi, hh);
+    }
+    hi = std::max(hi, lo);
+    m.vertices.emplace_back(x, y, hi);
+    under.push_back(lo);
+  };
+  add(0.f, 0.f);  // 0: top centre
+  for (int k = 1; k <= N; ++k)
+    for (int j = 0; j < S; ++j) {
+      const float t = (static_cast<float>(j) + 0.5f) / static_cast<float>(S) * two_pi - static_cast<float>(M_PI);
+      // The rim's vertices a hair inside the reach, where the hull still has a column.
+      const float r = reach[static_cast<std::size_t>(j)] * static_cast<float>(k) / static_cast<float>(N) * (k == N ? 0.995f : 1.f);
+      add(r * std::cos(t), r * std::sin(t));
+    }
+  const int T = static_cast<int>(m.vertices.size());  // the underside's vertex i is T + i
+  for (int i = 0; i < T; ++i) {
+    const Eigen::Vector3f v = m.vertices[static_cast<std::size_t>(i)];
+    m.vertices.emplace_back(v.x(), v.y(), under[static_cast<std::size_t>(i)]);
+  }
+  auto top = [&](int k, int j) { return k == 0 ? 0 : 1 + (k - 1) * S + ((j % S) + S) % S; };
+  for (int j = 0; j < S; ++j) {
+    m.triangles.push_back({0, top(1, j), top(1, j + 1)});
+    m.triangles.push_back({T, T + top(1, j + 1), T + top(1, j)});
+    for (int k = 1; k < N; ++k) {
+      m.triangles.push_back({top(k, j), top(k + 1, j), top(k + 1, j + 1)});
+      m.triangles.push_back({top(k, j), top(k + 1, j + 1), top(k, j + 1)});
+      m.triangles.push_back({T + top(k, j), T + top(k + 1, j + 1), T + top(k + 1, j)});
+      m.triangles.push_back({T + top(k, j), T + top(k, j + 1), T + top(k + 1, j + 1)});
+    }
+    m.triangles.push_back({top(N, j), T + top(N, j), T + top(N, j + 1)});
+    m.triangles.push_back({top(N, j), T + top(N, j + 1), top(N, j + 1)});
+  }
+  return m;
+}
+
 }  // namespace
 
 std::size_t ObjectModel::observed_count() const {
@@ -196,7 +371,16 @@ ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, con
   m.table_d = plane.d;
   if (prm.completion == CompletionMethod::kMirror) m.mirror_shift_m = complete_by_mirror(m, prm);
   compute_frame(m);
-  m.mesh_C = detail::mesh_points(m.points_C, m.normals_C, prm.mesh, prm, nullptr);
+  if (prm.mesh == MeshMethod::kHeightField) {
+    TriangleMesh hull = detail::mesh_points(m.points_C, m.normals_C, MeshMethod::kConvexHull, prm, nullptr);
+    hull.transform(m.X_CO.inverse());
+    m.mesh_C = mesh_height_field(m.points_O(), prm.height_field_sectors, prm.height_field_rings,
+                                  static_cast<float>(prm.height_field_cell_m), hull.empty() ? nullptr : &hull,
+                                  static_cast<float>(prm.height_field_ground_band_m));
+    m.mesh_C.transform(m.X_CO);
+  } else {
+    m.mesh_C = detail::mesh_points(m.points_C, m.normals_C, prm.mesh, prm, nullptr);
+  }
   if (m.mesh_C.empty())
     throw Error(ExitCode::kNoObject, "object " + std::to_string(seg.id) + ": cannot build a " + to_string(prm.mesh) +
                                          " mesh (points degenerate: on a line or a plane?)");
@@ -207,7 +391,8 @@ MeshMethod parse_mesh_method(const std::string& s) {
   if (s == "hull") return MeshMethod::kConvexHull;
   if (s == "poisson") return MeshMethod::kPoisson;
   if (s == "greedy") return MeshMethod::kGreedy;
-  throw Error(ExitCode::kUsage, "--mesh expects hull, poisson or greedy, got '" + s + "'");
+  if (s == "heightfield") return MeshMethod::kHeightField;
+  throw Error(ExitCode::kUsage, "--mesh expects hull, heightfield, poisson or greedy, got '" + s + "'");
 }
 
 CompletionMethod parse_completion_method(const std::string& s) {
@@ -221,6 +406,7 @@ const char* to_string(MeshMethod m) {
     case MeshMethod::kConvexHull: return "hull";
     case MeshMethod::kPoisson: return "poisson";
     case MeshMethod::kGreedy: return "greedy";
+    case MeshMethod::kHeightField: return "heightfield";
   }
   return "?";
 }

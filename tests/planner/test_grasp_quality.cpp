@@ -5,6 +5,7 @@
 
 #include "graspga/planner/grasp_quality.hpp"
 #include "graspga/planner/kinematics.hpp"
+#include "graspga/planner/pipeline.hpp"
 #include "graspga/planner/pregrasp.hpp"
 #include "graspga/planner/grasp_objective.hpp"
 #include "graspga/planner/potential_quality.hpp"
@@ -134,6 +135,28 @@ TEST(WrenchQuality, SymmetricSphereGraspsHaveClosureWithTheRightEpsilon) {
   hi.friction = 1.0;
   EXPECT_LT(wrench_quality(grasps[1], Eigen::Vector3d::Zero(), 1.0, lo).epsilon,
             wrench_quality(grasps[1], Eigen::Vector3d::Zero(), 1.0, hi).epsilon);
+}
+
+TEST(WrenchQuality, MarginIsEpsilonInClosureAndSaysHowFarOutsideOtherwise) {
+  const double s = std::sqrt(3.0) / 2;
+  const auto three = on_sphere({{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}});
+  const WrenchQuality in = wrench_quality(three, Eigen::Vector3d::Zero(), 1.0);
+  ASSERT_TRUE(in.force_closure);
+  EXPECT_DOUBLE_EQ(in.margin, in.epsilon);
+  // One-sided: a full 6D hull with the origin outside, farther outside the more one-sided.
+  const auto near_closure = on_sphere({{1, 0, 0.3}, {0.5, 1, 0}, {0.5, -1, 0}, {1, 0, -0.3}});
+  const auto one_side = on_sphere({{1, 0, 0.2}, {1, 0.3, 0}, {1, -0.3, 0}, {1, 0, -0.2}});
+  WrenchQualityParams p;
+  p.friction = 0.3;
+  const WrenchQuality a = wrench_quality(near_closure, Eigen::Vector3d::Zero(), 1.0, p);
+  const WrenchQuality b = wrench_quality(one_side, Eigen::Vector3d::Zero(), 1.0, p);
+  ASSERT_FALSE(a.force_closure);
+  ASSERT_FALSE(b.force_closure);
+  EXPECT_LT(a.margin, 0);
+  EXPECT_GT(a.margin, -1);
+  EXPECT_LT(b.margin, a.margin);
+  // Two antipodal contacts: no torque about their axis, no 6D hull at all.
+  EXPECT_EQ(wrench_quality(on_sphere({{1, 0, 0}, {-1, 0, 0}}), Eigen::Vector3d::Zero(), 1.0).margin, -1);
 }
 
 TEST(AutoGrasp, ParallelGripperClosesOnABoxAndHolds) {
@@ -307,6 +330,36 @@ TEST(Execution, StandoffIsClearAndTheApproachComesBackToTheObject) {
   WrenchQualityParams p;
   p.friction = 1.0;
   EXPECT_TRUE(wrench_quality(g.contacts, Eigen::Vector3d(0, 0, 0.05), 0.07, p).force_closure);
+}
+
+TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
+  const GripperAndBox scene;
+  PlanRequest req;
+  req.stop.max_evaluations = 4000;
+  req.restarts = 1;
+  req.epsilon_candidates = 10;
+  req.top = 10;
+  req.seed = 3;
+  const PlanOutcome plain = plan_grasps(scene.ev, req);
+  req.refine_candidates = 4;
+  req.refine_steps = 15;
+  const PlanOutcome refined = plan_grasps(scene.ev, req);
+  req.threads = 2;
+  const PlanOutcome refined2 = plan_grasps(scene.ev, req);
+  ASSERT_FALSE(plain.grasps.empty());
+  ASSERT_EQ(refined.grasps.size(), plain.grasps.size());
+  auto key = [](const PlannedGrasp& g) {
+    return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
+  };
+  // The same search; the climbs only accept grasps that come closer to holding.
+  EXPECT_GE(key(refined.grasps[0]), key(plain.grasps[0]));
+  int accepted = 0;
+  for (const auto& g : refined.grasps) accepted += g.refined_steps;
+  EXPECT_GT(accepted, 0);
+  for (std::size_t i = 0; i < refined.grasps.size(); ++i) {
+    EXPECT_EQ(refined.grasps[i].pregrasp.genes, refined2.grasps[i].pregrasp.genes) << i;
+    EXPECT_EQ(refined.grasps[i].quality.epsilon, refined2.grasps[i].quality.epsilon) << i;
+  }
 }
 
 }  // namespace

@@ -74,6 +74,48 @@ TEST(MirrorCompletion, TheStrictRefinementMovesTheAxisBackAndCompletesTheBottleB
   EXPECT_LT(after.completeness.p90, before.completeness.p90);
 }
 
+TEST(HeightFieldMesh, IsClosedAndFollowsTheSaucersDishWhereTheHullCannot) {
+  scenegen::ViewParams view;
+  view.azimuth_deg = 10;
+  view.object_yaw_deg = 25;
+  const auto g = test::generate({"saucer"}, view, 21);
+  ReconstructionParams hf;
+  hf.mesh = MeshMethod::kHeightField;
+  const Fit hull = fit(g, CompletionMethod::kMirror);
+  const Fit field = fit(g, CompletionMethod::kMirror, hf);
+  RecordProperty("accuracy_p90_mm_hull", std::to_string(1000 * hull.accuracy.p90));
+  RecordProperty("accuracy_p90_mm_heightfield", std::to_string(1000 * field.accuracy.p90));
+  EXPECT_EQ(field.model.mesh_C.open_edge_count(), 0u);
+  EXPECT_GT(field.model.mesh_C.signed_volume(), 0);
+  // The dish is 12 mm deep: the hull's flat top is that far from it, the height field is not
+  // (measured: p90 12.6 against 2.7 mm, docs/reconstruction.md).
+  EXPECT_GT(hull.accuracy.p90, 0.008);
+  EXPECT_LT(field.accuracy.p90, 0.005);
+  EXPECT_LT(field.completeness.p90, 0.005);
+  // The centre of the model's top is in the dish (8 mm above the table), not at the rim (20).
+  const Eigen::Isometry3f X_OC = field.model.X_CO.inverse();
+  float centre_top = 0;
+  for (const auto& v : field.model.mesh_C.vertices) {
+    const Eigen::Vector3f q = X_OC * v;
+    if (q.head<2>().norm() < 0.01f) centre_top = std::max(centre_top, q.z());
+  }
+  EXPECT_LT(centre_top, 0.013f);
+  EXPECT_GT(centre_top, 0.004f);
+}
+
+TEST(HeightFieldMesh, BoxStaysClosedAndNearTheTruth) {
+  const auto g = test::generate({"toothpaste"}, {}, 21);
+  ReconstructionParams hf;
+  hf.mesh = MeshMethod::kHeightField;
+  const Fit field = fit(g, CompletionMethod::kMirror, hf);
+  EXPECT_EQ(field.model.mesh_C.open_edge_count(), 0u);
+  EXPECT_GT(field.model.mesh_C.signed_volume(), 0);
+  EXPECT_LT(field.accuracy.p90, 0.006);
+  EXPECT_LT(field.completeness.p90, 0.006);
+  EXPECT_EQ(parse_mesh_method("heightfield"), MeshMethod::kHeightField);
+  EXPECT_STREQ(to_string(MeshMethod::kHeightField), "heightfield");
+}
+
 TEST(ObjectModel, FrameSitsOnTheTableAtTheObject) {
   const auto g = test::generate({"glass"}, {}, 4);
   const Scene s = segment_scene(g.cloud, {});

@@ -29,6 +29,11 @@ struct WrenchQuality {
   double epsilon = 0;  ///< 0 when the origin is not strictly inside the hull
   double volume = 0;
   int wrenches = 0;
+  /// Signed: epsilon in force closure; otherwise minus how far the origin lies beyond the
+  /// hull's farthest facet plane (a lower bound of its distance to the hull), and -1 when
+  /// the wrenches span no full 6D hull (too few, or flat: e.g. no torque about some axis).
+  /// How close a grasp is to force closure, for a search.
+  double margin = -1;
 };
 
 /// @param centre_O the object's centre of mass (torque origin); @param radius_m the largest

@@ -62,6 +62,15 @@ struct PlanRequest {
   /// (4 trials; a stand-in for a model that is off by that much), and those that hold in more
   /// trials rank first. 0: off.
   double robust_shift_m = 0;
+  /// With epsilon ranking: the best `refine_candidates` executed grasps (after the first
+  /// ranking) are refined by a hill climb of `refine_steps` steps each: the genes perturbed
+  /// (normal, `refine_sigma` x each gene's range), the pregrasp FCL-checked and executed like
+  /// the others, kept when it comes closer to holding on the model (holds, then a clear
+  /// start, then epsilon, or for grasps that do not hold yet the signed potential epsilon of
+  /// their contacts). 0: off.
+  std::size_t refine_candidates = 0;
+  int refine_steps = 0;
+  double refine_sigma = 0.01;
   std::size_t robust_candidates = 10;
   ProgressCallback progress;
 };
@@ -74,6 +83,7 @@ struct PlannedGrasp {
   WrenchQuality quality;
   bool closed_collision_free = false;  ///< FCL, the closed hand against the object and the table
   int robust_trials = 0, robust_holds = 0;  ///< shifted executions tried / in force closure
+  int refined_steps = 0;  ///< accepted steps of the refinement (PlanRequest::refine_steps)
   bool holds() const { return closed_collision_free && quality.force_closure; }
 };
 

@@ -33,6 +33,16 @@ struct PregraspSelection {
 /// state's base pose). For pictures and scene files.
 TriangleMesh hand_mesh(const HandModel& hand, const HandState& state);
 
+class CollisionChecker;
+
+/// Why a candidate is not a pregrasp (PregraspCheck::kOk: it is).
+enum class PregraspCheck { kOk, kCollides, kQTooHigh, kFcl };
+
+/// Evaluates `genes` in `ws` and, when the grid and FCL (`fcl`, built on the evaluator's
+/// object mesh) find it collision-free and its Q is at most `max_q_mm`, fills `out`.
+PregraspCheck make_pregrasp(const Evaluator& evaluator, const CollisionChecker& fcl, EvalWorkspace& ws,
+                            const std::vector<double>& genes, double max_q_mm, Pregrasp& out);
+
 /// Re-evaluates and FCL-checks `candidates` (e.g. OptimizerResult::best_list, plus the best).
 /// Candidates with Q above `max_q_mm` are not pregrasps of this object (the hand is not at it).
 /// They are examined best fitness first, or in the given order with `sort_by_fitness` false.

@@ -22,6 +22,10 @@ enum class MeshMethod {
   kConvexHull,  ///< qhull over observed + inferred points: closed, convex (the default)
   kPoisson,     ///< PCL Poisson surface reconstruction: closed, follows concavities, slower
   kGreedy,      ///< PCL greedy projection triangulation: open, follows the points closely
+  /// The solid between the table and the top of the points over a star-shaped footprint:
+  /// closed, follows concavities seen from above (a dish, a bottle's shoulder and neck),
+  /// fills undercuts and holes (a rim's underside, a handle's eye). No PCL.
+  kHeightField,
 };
 
 struct ReconstructionParams {
@@ -43,6 +47,15 @@ struct ReconstructionParams {
   double inferred_min_spacing_m = 0.004;
   /// Poisson octree depth.
   int poisson_depth = 7;
+  /// Height-field mesh: angular sectors of the footprint and rings per sector.
+  int height_field_sectors = 90;
+  int height_field_rings = 16;
+  /// The top's grid: the highest point per cell of this size.
+  double height_field_cell_m = 0.004;
+  /// Its underside follows the points' convex hull, except where that is lower than this
+  /// above the table: there the solid goes down to the table (no points are seen so low:
+  /// ClusterParams::min_height_m is 6 mm).
+  double height_field_ground_band_m = 0.01;
 };
 
 struct ObjectModel {
@@ -68,7 +81,7 @@ struct ObjectModel {
 /// the mesh cannot be built (all points on a line or a plane).
 ObjectModel build_object_model(const ObjectSegment& segment, const Plane& plane, const ReconstructionParams& params);
 
-/// Parses "hull", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
+/// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);
 CompletionMethod parse_completion_method(const std::string& s);
 const char* to_string(MeshMethod m);
