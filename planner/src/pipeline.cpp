@@ -35,13 +35,16 @@ std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
 /// PlanRequest::refine_candidates: each of the first grasps gets its own hill climb with its
 /// own random stream, so the result does not depend on the thread count.
 void refine_executed(const Evaluator& ev, const GraspObjective& objective, const CollisionChecker& fcl,
-                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req,
-                     const std::function<PlannedGrasp(Pregrasp&&)>& execute) {
+                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req, double radius,
+                     const std::function<PlannedGrasp(Pregrasp&&)>& execute,
+                     const std::function<void(PlannedGrasp&)>& score) {
   const GeneBounds& b = objective.bounds();
   const std::size_t n = std::min(grasps.size(), req.refine_candidates);
   auto climb = [&](std::size_t i, EvalWorkspace& ws) {
     std::mt19937_64 rng(run_seed(req.seed, 1000 + static_cast<int>(i)));
     std::normal_distribution<double> normal(0.0, 1.0);
+    const PotentialWrenchSpace bound(req.wrench.friction);
+    std::vector<PotentialContact> pc;
     PlannedGrasp& best = grasps[i];
     auto best_key = closeness(best);
     for (int step = 0; step < req.refine_steps; ++step) {
@@ -51,6 +54,20 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
       Pregrasp p;
       if (make_pregrasp(ev, fcl, ws, genes, req.max_q_mm, p) != PregraspCheck::kOk) continue;
       PlannedGrasp g = execute(std::move(p));
+      // While the best holds, a grasp can only win with a start as clear and a larger
+      // epsilon; the potential epsilon of its contacts is an upper bound of that (circular
+      // cones contain the 8-edge ones; 72 directions bound the minimum from above), so
+      // qhull is skipped when that bound cannot win. The result is the same.
+      if (std::get<0>(best_key)) {
+        if (std::get<1>(best_key) && !g.start.clear) continue;
+        if (g.start.clear == std::get<1>(best_key)) {
+          pc.clear();
+          for (const auto& c : g.closed.contacts)
+            pc.push_back({(c.p_O - ev.object().centre_O) / radius, -c.n_O.normalized(), 1.0});
+          if (pc.empty() || bound.epsilon(pc.data(), static_cast<int>(pc.size())) <= std::get<2>(best_key)) continue;
+        }
+      }
+      score(g);
       const auto key = closeness(g);
       if (key > best_key) {
         g.refined_steps = best.refined_steps + 1;
@@ -128,6 +145,7 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm, runs == 1);
   const CollisionChecker fcl(ev.hand(), ev.object().mesh_O);
   const double radius = std::max(ev.object().radius_m, 1e-3);
+  // Executed without its score (closed_collision_free and quality left unset), then scored.
   auto execute = [&](Pregrasp&& p) {
     PlannedGrasp g;
     if (req.standoff_m > 0) {
@@ -140,12 +158,17 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
       g.start.clear = true;
       g.closed = close_hand(ev, p.X_OB, p.dofs);
     }
-    g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, radius, req.wrench);
-    g.closed_collision_free = !fcl.check(g.closed.state).any();
     g.pregrasp = std::move(p);
     return g;
   };
-  for (auto& p : out.selection.pregrasps) out.grasps.push_back(execute(std::move(p)));
+  auto score = [&](PlannedGrasp& g) {
+    g.closed_collision_free = !fcl.check(g.closed.state).any();
+    g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, radius, req.wrench);
+  };
+  for (auto& p : out.selection.pregrasps) {
+    out.grasps.push_back(execute(std::move(p)));
+    score(out.grasps.back());
+  }
   out.selection.pregrasps.clear();  // moved into grasps
   if (req.rank_by_epsilon) {
     // Grasps that hold on the model first; among them those whose start is clear of the
@@ -159,7 +182,7 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
     };
     std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     if (req.refine_candidates > 0 && req.refine_steps > 0) {
-      refine_executed(ev, objective, fcl, out.grasps, req, execute);
+      refine_executed(ev, objective, fcl, out.grasps, req, radius, execute, score);
       std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     }
     if (req.robust_shift_m > 0) {

@@ -59,6 +59,74 @@ Eigen::Vector3f rotate_half_turn(const Eigen::Vector3f& p, const Eigen::Vector3f
   return 2.f * q - p;
 }
 
+/// A round object's axis from its visible arc: the observed points in horizontal bands of
+/// `band_m` (heights along `n`), a circle fitted to each band's projection (Kasa's algebraic
+/// fit) in the plane spanned by `e1` (from the camera, horizontal) and `e2`, relative to `c`.
+/// A band counts when its fit is tight (RMS residual under 1.5 mm + 3% of the radius), its
+/// radius is 8 to 150 mm, its centre lies behind its points and its points span at least
+/// 70 degrees of the circle. Returns true, with the centre (along e1, e2), when the bands that
+/// count hold at least half the points and their centres agree within 3 mm of their
+/// weighted median: the object is round and this is where its axis is.
+bool fit_round_axis(const std::vector<Eigen::Vector3f>& pts, std::size_t n_obs, const Eigen::Vector3f& c,
+                    const Eigen::Vector3f& n, const Eigen::Vector3f& e1, const Eigen::Vector3f& e2, float band_m,
+                    Eigen::Vector2f& centre) {
+  std::unordered_map<int, std::vector<Eigen::Vector2f>> bands;
+  for (std::size_t i = 0; i < n_obs; ++i) {
+    const Eigen::Vector3f d = pts[i] - c;
+    bands[static_cast<int>(std::floor(n.dot(d) / band_m))].emplace_back(d.dot(e1), d.dot(e2));
+  }
+  struct Fit {
+    Eigen::Vector2f centre;
+    std::size_t count;
+  };
+  std::vector<Fit> fits;
+  for (const auto& [band, q] : bands) {
+    if (q.size() < 40) continue;
+    Eigen::MatrixXd A(q.size(), 3);
+    Eigen::VectorXd b(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      A(static_cast<Eigen::Index>(i), 0) = q[i].x();
+      A(static_cast<Eigen::Index>(i), 1) = q[i].y();
+      A(static_cast<Eigen::Index>(i), 2) = 1.0;
+      b(static_cast<Eigen::Index>(i)) = -(static_cast<double>(q[i].squaredNorm()));
+    }
+    const Eigen::Vector3d x = A.colPivHouseholderQr().solve(b);
+    const Eigen::Vector2d o(-0.5 * x(0), -0.5 * x(1));
+    const double r2 = o.squaredNorm() - x(2);
+    if (!(r2 > 0)) continue;
+    const double r = std::sqrt(r2);
+    double ss = 0, mean_e1 = 0, amin = 1e9, amax = -1e9;
+    for (const auto& p : q) {
+      const Eigen::Vector2d d = p.cast<double>() - o;
+      ss += (d.norm() - r) * (d.norm() - r);
+      mean_e1 += p.x();
+      const double a = std::atan2(d.y(), -d.x());  // 0 towards the camera
+      amin = std::min(amin, a);
+      amax = std::max(amax, a);
+    }
+    const double rms = std::sqrt(ss / static_cast<double>(q.size()));
+    mean_e1 /= static_cast<double>(q.size());
+    if (r < 0.008 || r > 0.15 || rms > 0.0015 + 0.03 * r || o.x() <= mean_e1 || amax - amin < 70.0 * M_PI / 180.0) continue;
+    fits.push_back({o.cast<float>(), q.size()});
+  }
+  std::size_t counted = 0;
+  for (const auto& f : fits) counted += f.count;
+  if (fits.empty() || 2 * counted < n_obs) return false;
+  // Weighted median of each coordinate.
+  auto median = [&](int axis) {
+    std::vector<Fit> s = fits;
+    std::sort(s.begin(), s.end(), [&](const Fit& a, const Fit& b) { return a.centre[axis] < b.centre[axis]; });
+    std::size_t acc = 0;
+    for (const auto& f : s)
+      if ((acc += f.count) * 2 >= counted) return f.centre[axis];
+    return s.back().centre[axis];
+  };
+  centre = Eigen::Vector2f(median(0), median(1));
+  for (const auto& f : fits)
+    if ((f.centre - centre).norm() > 0.003f) return false;
+  return true;
+}
+
 /// Adds mirrored points; returns the chosen axis shift (metres behind the visible centroid).
 double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   const Eigen::Vector3f n = m.table_normal_C;
@@ -89,8 +157,23 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   // box seen face-on are within the loose budget). Further back every position passes, so
   // the refinement is not allowed to run away.
   double shift = 0, strict_shift = -1;
-  bool found = false;
-  for (double t = 0; t <= prm.mirror_max_shift_m + 1e-9; t += prm.mirror_step_m) {
+  bool found = false, round = false;
+  Eigen::Vector3f axis_point = c;
+  const Eigen::Vector3f side = n.cross(view);
+  Eigen::Vector2f round_centre;
+  if (prm.mirror_round_fit && fit_round_axis(m.points_C, n_obs, c, n, view, side, 0.01f, round_centre)) {
+    // A round object: its axis is where its visible arcs are centred. Kept when the mirrored
+    // points are no more in front of the observed surface than the search would allow.
+    const Eigen::Vector3f a = c + view * round_centre.x() + side * round_centre.y();
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < n_obs; ++i) bad += ranges.occludes_observed(rotate_half_turn(m.points_C[i], a, n), tol);
+    if (static_cast<double>(bad) <= prm.mirror_max_violation * static_cast<double>(n_obs)) {
+      axis_point = a;
+      shift = round_centre.x();
+      found = round = true;
+    }
+  }
+  for (double t = 0; !round && t <= prm.mirror_max_shift_m + 1e-9; t += prm.mirror_step_m) {
     if (found && t > shift + prm.mirror_refine_m + 1e-9) break;
     const Eigen::Vector3f a = c + view * static_cast<float>(t);
     std::size_t bad = 0;
@@ -108,7 +191,10 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   }
   if (strict_shift >= 0) shift = strict_shift;
   if (!found) return 0;  // no consistent axis: keep the observed points only
-  const Eigen::Vector3f a = c + view * static_cast<float>(shift);
+  if (!round) {
+    axis_point = c + view * static_cast<float>(shift);
+  }
+  const Eigen::Vector3f a = axis_point;
   const float h = static_cast<float>(prm.inferred_min_spacing_m);
   std::unordered_set<Eigen::Vector3i, CellHash, CellEq> occupied;
   for (std::size_t i = 0; i < n_obs; ++i) occupied.insert(cell_of(m.points_C[i], h));

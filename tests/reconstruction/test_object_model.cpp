@@ -63,15 +63,46 @@ TEST(MirrorCompletion, TheStrictRefinementMovesTheAxisBackAndCompletesTheBottleB
   view.azimuth_deg = 10;
   view.object_yaw_deg = 25;
   const auto g = test::generate({"bottle"}, view, 21);
-  ReconstructionParams loose;
+  ReconstructionParams search;  // the occlusion search only (a round object would take its arcs' centre)
+  search.mirror_round_fit = false;
+  ReconstructionParams loose = search;
   loose.mirror_refine_m = 0;  // the first position within the 3% budget, as before
   const Fit before = fit(g, CompletionMethod::kMirror, loose);
-  const Fit after = fit(g, CompletionMethod::kMirror);
+  const Fit after = fit(g, CompletionMethod::kMirror, search);
   RecordProperty("shift_mm_loose", std::to_string(1000 * before.model.mirror_shift_m));
   RecordProperty("shift_mm_refined", std::to_string(1000 * after.model.mirror_shift_m));
   EXPECT_GT(after.model.mirror_shift_m, before.model.mirror_shift_m);
   EXPECT_LE(after.model.mirror_shift_m, before.model.mirror_shift_m + ReconstructionParams{}.mirror_refine_m + 1e-9);
   EXPECT_LT(after.completeness.p90, before.completeness.p90);
+}
+
+TEST(MirrorCompletion, RoundObjectsTakeTheirAxisFromTheCentreOfTheirVisibleArcs) {
+  scenegen::ViewParams view;
+  view.azimuth_deg = 10;
+  view.object_yaw_deg = 25;
+  for (const char* name : {"bottle", "glass"}) {
+    const auto g = test::generate({name}, view, 21);
+    ReconstructionParams search;
+    search.mirror_round_fit = false;
+    const Fit searched = fit(g, CompletionMethod::kMirror, search);
+    const Fit round = fit(g, CompletionMethod::kMirror);
+    // The true axis (the base centre) in the model's frame: on its z axis.
+    const Eigen::Vector3f axis_O = round.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
+    const Eigen::Vector3f axis_searched_O = searched.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
+    RecordProperty(std::string(name) + "_axis_error_mm_round", std::to_string(1000 * axis_O.head<2>().norm()));
+    RecordProperty(std::string(name) + "_axis_error_mm_search", std::to_string(1000 * axis_searched_O.head<2>().norm()));
+    RecordProperty(std::string(name) + "_completeness_p90_mm_round", std::to_string(1000 * round.completeness.p90));
+    RecordProperty(std::string(name) + "_completeness_p90_mm_search", std::to_string(1000 * searched.completeness.p90));
+    EXPECT_LT(axis_O.head<2>().norm(), 0.002f) << name;
+    // Measured: bottle 0.3 mm against 4.7 with the search alone, glass 1.4 against 1.6.
+    if (std::string(name) == "bottle") EXPECT_GT(axis_searched_O.head<2>().norm(), 0.003f);
+    EXPECT_LE(round.completeness.p90, searched.completeness.p90 + 0.0005) << name;
+  }
+  // Not round: a box keeps the search (its faces fit no circle).
+  const auto box = test::generate({"toothpaste"}, view, 21);
+  ReconstructionParams search;
+  search.mirror_round_fit = false;
+  EXPECT_EQ(fit(box, CompletionMethod::kMirror).model.mirror_shift_m, fit(box, CompletionMethod::kMirror, search).model.mirror_shift_m);
 }
 
 TEST(HeightFieldMesh, IsClosedAndFollowsTheSaucersDishWhereTheHullCannot) {

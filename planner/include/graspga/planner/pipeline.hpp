@@ -31,6 +31,8 @@ struct PlanRequest {
     r.epsilon_candidates = 20;
     r.standoff_m = 0;
     r.restarts = 1;
+    r.refine_candidates = 0;
+    r.refine_steps = 0;
     return r;
   }
   std::string planner = "ga";
@@ -68,8 +70,8 @@ struct PlanRequest {
   /// the others, kept when it comes closer to holding on the model (holds, then a clear
   /// start, then epsilon, or for grasps that do not hold yet the signed potential epsilon of
   /// their contacts). 0: off.
-  std::size_t refine_candidates = 0;
-  int refine_steps = 0;
+  std::size_t refine_candidates = 8;
+  int refine_steps = 20;
   double refine_sigma = 0.01;
   std::size_t robust_candidates = 10;
   ProgressCallback progress;

@@ -43,6 +43,10 @@ struct ReconstructionParams {
   /// `mirror_strict_violation` is taken instead, if there is one.
   double mirror_strict_violation = 0.015;
   double mirror_refine_m = 0.01;
+  /// Round objects first: when circles fitted to the visible arcs (1 cm height bands) agree,
+  /// the axis goes through their centre (if the mirrored points pass the 3% test there);
+  /// otherwise the search above.
+  bool mirror_round_fit = true;
   /// Inferred points closer than this to an observed point are dropped as redundant.
   double inferred_min_spacing_m = 0.004;
   /// Poisson octree depth.
