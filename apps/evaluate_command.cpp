@@ -64,6 +64,8 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--refine-sigma", o.refine_sigma, "refinement step: standard deviation as a fraction of each gene's range")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--mesh", o.mesh, "object model mesh: hull, heightfield, poisson or greedy (docs/reconstruction.md)")
+      ->capture_default_str();
   cmd->add_option("--clearance", o.clearance_mm, "distance the hand keeps from the object model and the table while "
                                                  "searching and closing, mm")->capture_default_str();
   cmd->add_option("--out", o.out, "output folder: results.csv and summary.md")->capture_default_str();
@@ -152,6 +154,8 @@ int run_evaluate(const EvaluateOptions& o) {
   common.refine_steps = o.refine_steps;
   common.refine_sigma = o.refine_sigma;
   common.wrench.friction = o.friction;
+  ReconstructionParams recon;
+  recon.mesh = parse_mesh_method(o.mesh);
   std::vector<Config> configs;
   for (const auto& c : o.configs) {
     if (c == "paper") {  // the paper's planner as a whole, whatever the other options say
@@ -221,7 +225,7 @@ int run_evaluate(const EvaluateOptions& o) {
           bool segmented = true;
           try {
             scene = segment_scene(cloud, {});
-            model = build_object_model(scene.objects.at(0), scene.plane, {});
+            model = build_object_model(scene.objects.at(0), scene.plane, recon);
           } catch (const Error&) {
             segmented = false;
           }

@@ -22,6 +22,7 @@ struct EvaluateOptions {
   // The others default to those of `graspga plan` (PlanRequest{} and graspga::defaults).
   double clearance_mm = 1000.0 * defaults::kClearanceM;
   std::string space = defaults::kSpace;
+  std::string mesh = to_string(ReconstructionParams{}.mesh);
   int candidates = static_cast<int>(PlanRequest{}.epsilon_candidates);
   double closure_weight_mm = PlanRequest{}.objective.closure_weight_mm;
   double standoff_mm = 1000.0 * PlanRequest{}.standoff_m;

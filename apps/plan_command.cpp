@@ -292,6 +292,7 @@ int run_plan(PlanOptions& o) {
            {"standoff_m", c.start.distance_m},
            {"start_clear_of_model", c.start.clear},
            {"approach_max_m", c.approach_max_m},
+           {"refined_steps", c.refined_steps},
            {"approach_travelled_m", c.closed.approach_m}}},
          {"closed_grasp",
           {{"pose_camera", pose_json(X_CO * c.closed.X_OB)},

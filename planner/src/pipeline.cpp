@@ -23,7 +23,6 @@ std::uint64_t run_seed(std::uint64_t seed, int k) {
   return z ^ (z >> 31);
 }
 
-
 /// How close an executed grasp is to holding, for the refinement's hill climb: grasps that
 /// hold beat those that do not; then a start clear of the model; then the signed margin of
 /// its wrench space (epsilon when it holds, minus the origin's distance beyond the hull
