@@ -409,7 +409,18 @@ int run_plan(PlanOptions& o) {
               << " mm back, approach " << 1000 * c.closed.approach_m << " mm, closed: " << c.closed.contacts.size()
               << " contacts, " << std::setprecision(3)
               << (c.quality.force_closure ? "force closure, epsilon " + std::to_string(c.quality.epsilon) : std::string("no force closure"))
-              << "\n" << plan.grasps.size() << " pregrasp(s) written to " << (fs::path(o.out) / "grasps.json").string() << " in "
+              << "\n";
+    if (req.rank_by_epsilon && req.refine_candidates > 0 && req.refine_steps > 0) {
+      int improved = 0, holding = 0;
+      for (const auto& g : plan.grasps) {
+        improved += g.refined_steps > 0;
+        holding += g.holds();
+      }
+      std::cout << "refinement (" << req.refine_steps << " steps for each of the best " << req.refine_candidates
+                << "): " << improved << " of the " << plan.grasps.size() << " reported improved on the model; " << holding
+                << " hold on the model\n";
+    }
+    std::cout << plan.grasps.size() << " pregrasp(s) written to " << (fs::path(o.out) / "grasps.json").string() << " in "
               << static_cast<int>(ms(t0, t7)) << " ms\n";
   }
   return 0;

@@ -232,7 +232,8 @@ std::map<std::string, int> holds_per_config(const std::string& csv_path) {
 TEST(Evaluate, TheDefaultPlannerHoldsFarMoreOftenThanThePapers) {
   // 8 scenes (4 objects, 2 views) planned with the default budget: the paper's planner and
   // the default one (closure objective, executed grasps ranked by epsilon), judged on the truth.
-  // Measured: the default 7 of 8, the paper's planner 3.
+  // Measured: the default 8 of 8, the paper's planner 0 (before the round-object completion
+  // and the refinement: 7 and 3).
   const std::string out = test::temp_dir("evaluate_fc");
   const Result r = graspga("evaluate --objects glass,bottle,mustard,gelatin --poses 1 --views 2 "
                            "--configs paper,closure:epsilon --threads 2 -q --out " + out);  // the same plans on any machine
@@ -280,6 +281,7 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   EXPECT_EQ(j["planner"]["rank_by"], "q");
   EXPECT_EQ(j["planner"]["space"], "paper");
   EXPECT_EQ(j["planner"]["restarts"], 1);
+  EXPECT_EQ(j["planner"]["refine"], 0);  // the paper's grasps are the search's, unrefined
   EXPECT_EQ(j["planner"]["standoff_m"].get<double>(), 0.0);
   // Ranked by Q, and closed where the search left it (no approach).
   const auto& p = j["pregrasps"];
