@@ -327,6 +327,23 @@ int run_plan(PlanOptions& o) {
     if (reasons.empty()) reasons.push_back("every candidate found collides with the object or the table: try another --seed or a larger budget");
     j["diagnosis"] = reasons;
   }
+  // Grasps were found, but none holds on the model: say so, and what may help.
+  std::vector<std::string> warnings;
+  if (!plan.grasps.empty() && req.rank_by_epsilon &&
+      std::none_of(plan.grasps.begin(), plan.grasps.end(), [](const PlannedGrasp& g) { return g.holds(); })) {
+    std::string w = "none of the " + std::to_string(plan.grasps.size()) + " grasps holds on the model (force closure with the "
+                    "closed hand collision-free): they are the nearest found";
+    std::string others;
+    for (const char* name : {"barrett", "human", "parallel"})
+      if (hand.name != name) others += std::string(others.empty() ? "" : " or ") + name;
+    if (object.extent_O_m.z() < 0.03)
+      w += "; the object is " + std::to_string(static_cast<int>(1000 * object.extent_O_m.z())) + " mm tall, and flat "
+           "objects are often beyond a hand (the bundled Barrett's open fingertips point inwards): try --hand " + others;
+    else
+      w += "; try a larger budget (--evaluations), another --seed, or --hand " + others;
+    warnings.push_back(w);
+  }
+  if (!warnings.empty()) j["warnings"] = warnings;
   std::ofstream(out_path("convergence.csv")) << [&] {
     std::ostringstream s;
     s << "generation,evaluations,generation_best,best_so_far,online,offline,generation_mean\n";
@@ -420,6 +437,7 @@ int run_plan(PlanOptions& o) {
                 << "): " << improved << " of the " << plan.grasps.size() << " reported improved on the model; " << holding
                 << " hold on the model\n";
     }
+    for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
     std::cout << plan.grasps.size() << " pregrasp(s) written to " << (fs::path(o.out) / "grasps.json").string() << " in "
               << static_cast<int>(ms(t0, t7)) << " ms\n";
   }

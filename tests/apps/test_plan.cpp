@@ -295,6 +295,25 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   EXPECT_EQ(graspga("plan " + sample() + " --objective beauty --out " + out).code, 2);
 }
 
+TEST(Plan, WarnsWhenNoGraspHoldsOnTheModel) {
+  // The bundled mixed sample: object 0 is the saucer (22 mm tall), which the Barrett does
+  // not hold (docs/holding.md, "Flat objects"); object 3 is the glass, which it does.
+  const std::string mixed = std::string(GRASPGA_SOURCE_DIR) + "/data/samples/mixed/depth.png";
+  const std::string out = test::temp_dir("plan_warn");
+  Result r = graspga("plan " + mixed + " --object 0 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;  // grasps were found: not an error
+  auto j = load(out + "/grasps.json");
+  ASSERT_TRUE(j.contains("warnings"));
+  const std::string w = j["warnings"][0];
+  EXPECT_NE(w.find("none of the 5 grasps holds on the model"), std::string::npos) << w;
+  EXPECT_NE(w.find("--hand human or parallel"), std::string::npos) << w;
+  EXPECT_NE(r.out.find("warning: none of the"), std::string::npos) << r.out;
+  for (const auto& g : j["pregrasps"]) EXPECT_FALSE(g["closed_grasp"]["force_closure"].get<bool>() && g["closed_grasp"]["collision_free"].get<bool>());
+  r = graspga("plan " + mixed + " --object 3 -q --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(load(out + "/grasps.json").contains("warnings"));
+}
+
 TEST(Plan, RealMugRecording) {
   const std::string path = test::pcl_data() + "/table_scene_mug_stereo_textured.pcd";
   GRASPGA_REQUIRE_FILE(path);
