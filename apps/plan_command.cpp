@@ -79,7 +79,7 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
       ->capture_default_str()->check(CLI::Range(0.0, 50.0));
   cmd->add_flag("-q,--quiet", o.quiet, "no progress bar, no summary");
   cmd->add_flag("--paper", o.paper, "the paper's planner as a whole: --objective q --rank-by q --space paper --clearance 1 "
-                                    "--standoff 0 --restarts 1 (options given explicitly, or in --config, still win)");
+                                    "--standoff 0 --restarts 1 --refine 0 (options given explicitly, or in --config, still win)");
   cmd->add_flag("--print-config", o.print_config, "print the options in force with their units and exit");
   cmd->add_option("--config", o.config, "YAML file with any of these options by long name (flags override it), "
                                        "e.g. 'hand: human'");
