@@ -280,12 +280,12 @@ struct ConvexColumns {
 /// The solid between the table (z = 0 in O) and the top of the points, over a footprint that
 /// is star-shaped about O's origin: `sectors` angular sectors, each reaching as far as its
 /// farthest point, and `rings` rings over each sector scaled to its reach. The top's height
-/// comes from a square grid of `cell`: the highest point in each cell. With `hull` (the points' convex hull in O) the solid is cut
-/// to it: its top is never above the hull and its underside follows the hull's (a rim's
-/// underside slopes as the hull's does instead of dropping to the table), except where the
-/// hull's underside is within `ground_band` of the table: there no points can be seen (the
-/// segmentation's height band), and the solid reaches down to the table. Closed,
-/// outward-oriented, in O.
+/// comes from a square grid of `cell`: the highest point in each cell. With `hull` (the
+/// points' convex hull in O) the solid is cut to it: its top is never above the hull and its
+/// underside follows the hull's (a rim's underside slopes as the hull's does instead of
+/// dropping to the table), except where the hull's underside is within `ground_band` of the
+/// table: there no points can be seen (the segmentation's height band), and the solid
+/// reaches down to the table. Closed, outward-oriented, in O.
 TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int sectors, int rings, float cell,
                                const TriangleMesh* hull, float ground_band) {
   const int S = sectors, N = rings;
