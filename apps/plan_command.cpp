@@ -333,9 +333,13 @@ int run_plan(PlanOptions& o) {
       std::none_of(plan.grasps.begin(), plan.grasps.end(), [](const PlannedGrasp& g) { return g.holds(); })) {
     std::string w = "none of the " + std::to_string(plan.grasps.size()) + " grasps holds on the model (force closure with the "
                     "closed hand collision-free): they are the nearest found";
+    std::vector<std::string> names;  // the other hands on the search path
+    for (const auto& path : list_hands()) {
+      const std::string name = fs::path(path).stem().string();
+      if (name != hand.name && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
     std::string others;
-    for (const char* name : {"barrett", "human", "parallel"})
-      if (hand.name != name) others += std::string(others.empty() ? "" : " or ") + name;
+    for (const auto& name : names) others += (others.empty() ? "" : " or ") + name;
     if (object.extent_O_m.z() < 0.03)
       w += "; the object is " + std::to_string(static_cast<int>(1000 * object.extent_O_m.z())) + " mm tall, and flat "
            "objects are often beyond a hand (the bundled Barrett's open fingertips point inwards): try --hand " + others;

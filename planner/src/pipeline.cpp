@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <random>
 #include <thread>
 #include <tuple>
@@ -23,10 +22,44 @@ std::uint64_t run_seed(std::uint64_t seed, int k) {
   return z ^ (z >> 31);
 }
 
-/// How close an executed grasp is to holding, for the refinement's hill climb: grasps that
-/// hold beat those that do not; then a start clear of the model; then the signed margin of
-/// its wrench space (epsilon when it holds, minus the origin's distance beyond the hull
-/// otherwise), and -10 for a closed hand that collides.
+/// The torque scale of the wrench spaces: the object's radius (at least 1 mm).
+double torque_radius(const Evaluator& ev) { return std::max(ev.object().radius_m, 1e-3); }
+
+/// A pregrasp executed as a robot would: from its start (backed off by the standoff), a
+/// guarded approach, then closing; or, with no standoff, closed where it is. Not scored yet.
+PlannedGrasp execute_pregrasp(const Evaluator& ev, const PlanRequest& req, Pregrasp&& p) {
+  PlannedGrasp g;
+  if (req.standoff_m > 0) {
+    g.start = make_standoff(ev, p.X_OB, p.dofs, req.standoff_m, req.standoff_clearance_m);
+    g.approach_max_m = g.start.distance_m + req.approach_extra_m;
+    g.closed = execute_grasp(ev, g.start.X_OB, g.start.dofs, g.start.approach_O, g.approach_max_m);
+  } else {
+    g.start.X_OB = p.X_OB;
+    g.start.dofs = p.dofs;
+    g.start.clear = true;
+    g.closed = close_hand(ev, p.X_OB, p.dofs);
+  }
+  g.pregrasp = std::move(p);
+  return g;
+}
+
+/// The executed grasp's score: FCL on the closed hand, and its wrench space.
+void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const PlanRequest& req, PlannedGrasp& g) {
+  g.closed_collision_free = !fcl.check(g.closed.state).any();
+  g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, torque_radius(ev), req.wrench);
+}
+
+/// The epsilon ranking: grasps that hold on the model first; among them those whose start
+/// is clear of the model (a wrong model is less likely to be hit on the way), then by
+/// epsilon (ties: by Q, in plan_grasps).
+std::tuple<bool, bool, double> ranking_key(const PlannedGrasp& g) {
+  return {g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0};
+}
+
+/// How close an executed grasp is to holding, for the refinement's hill climb: the ranking
+/// key, except that grasps that do not hold are told apart by the signed margin of their
+/// wrench space (minus the origin's distance beyond the hull) where the ranking has 0, and
+/// -10 for a closed hand that collides. For grasps that hold the two agree.
 std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
   return {g.holds(), g.start.clear, g.closed_collision_free ? g.quality.margin : -10.0};
 }
@@ -34,10 +67,9 @@ std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
 /// PlanRequest::refine_candidates: each of the first grasps gets its own hill climb with its
 /// own random stream, so the result does not depend on the thread count.
 void refine_executed(const Evaluator& ev, const GraspObjective& objective, const CollisionChecker& fcl,
-                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req, double radius,
-                     const std::function<PlannedGrasp(Pregrasp&&)>& execute,
-                     const std::function<void(PlannedGrasp&)>& score) {
+                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req) {
   const GeneBounds& b = objective.bounds();
+  const double radius = torque_radius(ev);
   const std::size_t n = std::min(grasps.size(), req.refine_candidates);
   auto climb = [&](std::size_t i, EvalWorkspace& ws) {
     std::mt19937_64 rng(run_seed(req.seed, 1000 + static_cast<int>(i)));
@@ -52,7 +84,7 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
       objective.repair(genes.data());
       Pregrasp p;
       if (make_pregrasp(ev, fcl, ws, genes, req.max_q_mm, p) != PregraspCheck::kOk) continue;
-      PlannedGrasp g = execute(std::move(p));
+      PlannedGrasp g = execute_pregrasp(ev, req, std::move(p));
       // While the best holds, a grasp can only win with a start as clear and a larger
       // epsilon; the potential epsilon of its contacts is an upper bound of that (circular
       // cones contain the 8-edge ones; 72 directions bound the minimum from above), so
@@ -66,7 +98,7 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
           if (pc.empty() || bound.epsilon(pc.data(), static_cast<int>(pc.size())) <= std::get<2>(best_key)) continue;
         }
       }
-      score(g);
+      score_grasp(ev, fcl, req, g);
       const auto key = closeness(g);
       if (key > best_key) {
         g.refined_steps = best.refined_steps + 1;
@@ -143,45 +175,19 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   const std::size_t examine = req.rank_by_epsilon ? std::max<std::size_t>(req.top, req.epsilon_candidates) : req.top;
   out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm, runs == 1);
   const CollisionChecker fcl(ev.hand(), ev.object().mesh_O);
-  const double radius = std::max(ev.object().radius_m, 1e-3);
-  // Executed without its score (closed_collision_free and quality left unset), then scored.
-  auto execute = [&](Pregrasp&& p) {
-    PlannedGrasp g;
-    if (req.standoff_m > 0) {
-      g.start = make_standoff(ev, p.X_OB, p.dofs, req.standoff_m, req.standoff_clearance_m);
-      g.approach_max_m = g.start.distance_m + req.approach_extra_m;
-      g.closed = execute_grasp(ev, g.start.X_OB, g.start.dofs, g.start.approach_O, g.approach_max_m);
-    } else {
-      g.start.X_OB = p.X_OB;
-      g.start.dofs = p.dofs;
-      g.start.clear = true;
-      g.closed = close_hand(ev, p.X_OB, p.dofs);
-    }
-    g.pregrasp = std::move(p);
-    return g;
-  };
-  auto score = [&](PlannedGrasp& g) {
-    g.closed_collision_free = !fcl.check(g.closed.state).any();
-    g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, radius, req.wrench);
-  };
   for (auto& p : out.selection.pregrasps) {
-    out.grasps.push_back(execute(std::move(p)));
-    score(out.grasps.back());
+    out.grasps.push_back(execute_pregrasp(ev, req, std::move(p)));
+    score_grasp(ev, fcl, req, out.grasps.back());
   }
   out.selection.pregrasps.clear();  // moved into grasps
   if (req.rank_by_epsilon) {
-    // Grasps that hold on the model first; among them those whose start is clear of the
-    // model (a wrong model is less likely to be hit on the way), then by epsilon.
-    auto key = [](const PlannedGrasp& g) {
-      return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
-    };
-    auto by_key = [&](const PlannedGrasp& a, const PlannedGrasp& b) {
-      const auto ka = key(a), kb = key(b);
+    auto by_key = [](const PlannedGrasp& a, const PlannedGrasp& b) {
+      const auto ka = ranking_key(a), kb = ranking_key(b);
       return ka != kb ? ka > kb : a.pregrasp.q_mm < b.pregrasp.q_mm;
     };
     std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     if (req.refine_candidates > 0 && req.refine_steps > 0) {
-      refine_executed(ev, objective, fcl, out.grasps, req, radius, execute, score);
+      refine_executed(ev, objective, fcl, out.grasps, req);
       std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     }
     if (req.robust_shift_m > 0) {
@@ -195,7 +201,7 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
           X.translation() += req.robust_shift_m * d;
           const ClosedGrasp c = execute_grasp(ev, X, g.start.dofs, a, g.approach_max_m);
           ++g.robust_trials;
-          g.robust_holds += wrench_quality(c.contacts, ev.object().centre_O, radius, req.wrench).force_closure;
+          g.robust_holds += wrench_quality(c.contacts, ev.object().centre_O, torque_radius(ev), req.wrench).force_closure;
         }
       }
       std::stable_sort(out.grasps.begin(), out.grasps.end(), [&](const PlannedGrasp& a, const PlannedGrasp& b) {

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -156,45 +157,40 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   // most `mirror_strict_violation` (thin hidden sides: a few violating points on the top of a
   // box seen face-on are within the loose budget). Further back every position passes, so
   // the refinement is not allowed to run away.
-  double shift = 0, strict_shift = -1;
-  bool found = false, round = false;
-  Eigen::Vector3f axis_point = c;
-  const Eigen::Vector3f side = n.cross(view);
-  Eigen::Vector2f round_centre;
-  if (prm.mirror_round_fit && fit_round_axis(m.points_C, n_obs, c, n, view, side, 0.01f, round_centre)) {
-    // A round object: its axis is where its visible arcs are centred. Kept when the mirrored
-    // points are no more in front of the observed surface than the search would allow.
-    const Eigen::Vector3f a = c + view * round_centre.x() + side * round_centre.y();
+  auto violating_share = [&](const Eigen::Vector3f& a) {
     std::size_t bad = 0;
     for (std::size_t i = 0; i < n_obs; ++i) bad += ranges.occludes_observed(rotate_half_turn(m.points_C[i], a, n), tol);
-    if (static_cast<double>(bad) <= prm.mirror_max_violation * static_cast<double>(n_obs)) {
-      axis_point = a;
-      shift = round_centre.x();
-      found = round = true;
+    return static_cast<double>(bad) / static_cast<double>(n_obs);
+  };
+  double shift = 0;
+  Eigen::Vector3f a;
+  const Eigen::Vector3f side = n.cross(view);
+  Eigen::Vector2f round_centre;
+  if (prm.mirror_round_fit && fit_round_axis(m.points_C, n_obs, c, n, view, side, 0.01f, round_centre) &&
+      violating_share(c + view * round_centre.x() + side * round_centre.y()) <= prm.mirror_max_violation) {
+    // A round object: its axis is where its visible arcs are centred (kept when the mirrored
+    // points are no more in front of the observed surface than the search would allow).
+    a = c + view * round_centre.x() + side * round_centre.y();
+    shift = round_centre.x();
+  } else {
+    double strict_shift = -1;
+    bool found = false;
+    for (double t = 0; t <= prm.mirror_max_shift_m + 1e-9; t += prm.mirror_step_m) {
+      if (found && t > shift + prm.mirror_refine_m + 1e-9) break;
+      const double share = violating_share(c + view * static_cast<float>(t));
+      if (!found && share <= prm.mirror_max_violation) {
+        shift = t;
+        found = true;
+      }
+      if (found && share <= prm.mirror_strict_violation) {
+        strict_shift = t;
+        break;
+      }
     }
+    if (!found) return 0;  // no consistent axis: keep the observed points only
+    if (strict_shift >= 0) shift = strict_shift;
+    a = c + view * static_cast<float>(shift);
   }
-  for (double t = 0; !round && t <= prm.mirror_max_shift_m + 1e-9; t += prm.mirror_step_m) {
-    if (found && t > shift + prm.mirror_refine_m + 1e-9) break;
-    const Eigen::Vector3f a = c + view * static_cast<float>(t);
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < n_obs; ++i)
-      bad += ranges.occludes_observed(rotate_half_turn(m.points_C[i], a, n), tol);
-    const double share = static_cast<double>(bad) / static_cast<double>(n_obs);
-    if (!found && share <= prm.mirror_max_violation) {
-      shift = t;
-      found = true;
-    }
-    if (found && share <= prm.mirror_strict_violation) {
-      strict_shift = t;
-      break;
-    }
-  }
-  if (strict_shift >= 0) shift = strict_shift;
-  if (!found) return 0;  // no consistent axis: keep the observed points only
-  if (!round) {
-    axis_point = c + view * static_cast<float>(shift);
-  }
-  const Eigen::Vector3f a = axis_point;
   const float h = static_cast<float>(prm.inferred_min_spacing_m);
   std::unordered_set<Eigen::Vector3i, CellHash, CellEq> occupied;
   for (std::size_t i = 0; i < n_obs; ++i) occupied.insert(cell_of(m.points_C[i], h));
@@ -377,7 +373,7 @@ TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int se
   };
   const bool cut = hull && open_column(0.f, 0.f);  // the footprint's centre inside the hull
   auto add = [&](float x, float y) {
-    float lo = 0.f;
+    float lo = 0.f, cap = std::numeric_limits<float>::infinity();
     if (cut) {
       if (!open_column(x, y)) {  // outside the hull's footprint: pulled in to its edge
         float a = 0.f, b = 1.f;
@@ -388,15 +384,11 @@ TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int se
         x *= a;
         y *= a;
       }
-    }
-    float hi = height(x, y);
-    if (cut) {
       const auto [hl, hh] = columns.at(x, y);
       lo = hl > ground_band ? hl : 0.f;
-      hi = std::min(hi, hh);
+      cap = hh;
     }
-    hi = std::max(hi, lo);
-    m.vertices.emplace_back(x, y, hi);
+    m.vertices.emplace_back(x, y, std::max(std::min(height(x, y), cap), lo));
     under.push_back(lo);
   };
   add(0.f, 0.f);  // 0: top centre

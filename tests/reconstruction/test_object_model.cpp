@@ -30,19 +30,47 @@ Fit fit(const test::GeneratedScene& g, CompletionMethod completion, Reconstructi
   return f;
 }
 
-class ModelOfPaperObject : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(ModelOfPaperObject, MeshIsClosedNearTheTruthAndCompletionHelps) {
+/// The view the model tests share (seed 21): a little to the side, the object turned 25 deg.
+test::GeneratedScene generated(const std::string& object) {
   scenegen::ViewParams view;
   view.azimuth_deg = 10;
   view.object_yaw_deg = 25;
-  const auto g = test::generate({GetParam()}, view, 21);
+  return test::generate({object}, view, 21);
+}
+
+/// The occlusion search alone (round objects would take their arcs' centre).
+ReconstructionParams search_only() {
+  ReconstructionParams p;
+  p.mirror_round_fit = false;
+  return p;
+}
+
+ReconstructionParams height_field() {
+  ReconstructionParams p;
+  p.mesh = MeshMethod::kHeightField;
+  return p;
+}
+
+void expect_closed(const ObjectModel& m) {
+  EXPECT_EQ(m.mesh_C.open_edge_count(), 0u);
+  EXPECT_GT(m.mesh_C.signed_volume(), 0);
+}
+
+/// The horizontal distance from the model frame's z axis to the true base centre.
+float axis_error_m(const Fit& f, const test::GeneratedScene& g) {
+  const Eigen::Vector3f base_O = f.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
+  return base_O.head<2>().norm();
+}
+
+class ModelOfPaperObject : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ModelOfPaperObject, MeshIsClosedNearTheTruthAndCompletionHelps) {
+  const auto g = generated(GetParam());
   const Fit none = fit(g, CompletionMethod::kNone);
   const Fit mirror = fit(g, CompletionMethod::kMirror);
   RecordProperty("completeness_p90_mm_none", std::to_string(1000 * none.completeness.p90));
   RecordProperty("completeness_p90_mm_mirror", std::to_string(1000 * mirror.completeness.p90));
-  EXPECT_EQ(mirror.model.mesh_C.open_edge_count(), 0u);
-  EXPECT_GT(mirror.model.mesh_C.signed_volume(), 0);
+  expect_closed(mirror.model);
   // Bounds measured on the generated scenes (docs/reconstruction.md), with margin.
   EXPECT_LT(mirror.accuracy.median, 0.006);
   EXPECT_LT(mirror.accuracy.p90, 0.02);
@@ -59,12 +87,8 @@ TEST_P(ModelOfPaperObject, MeshIsClosedNearTheTruthAndCompletionHelps) {
 INSTANTIATE_TEST_SUITE_P(Objects, ModelOfPaperObject, ::testing::Values("glass", "saucer", "toothpaste", "bottle"));
 
 TEST(MirrorCompletion, TheStrictRefinementMovesTheAxisBackAndCompletesTheBottleBetter) {
-  scenegen::ViewParams view;
-  view.azimuth_deg = 10;
-  view.object_yaw_deg = 25;
-  const auto g = test::generate({"bottle"}, view, 21);
-  ReconstructionParams search;  // the occlusion search only (a round object would take its arcs' centre)
-  search.mirror_round_fit = false;
+  const auto g = generated("bottle");
+  const ReconstructionParams search = search_only();
   ReconstructionParams loose = search;
   loose.mirror_refine_m = 0;  // the first position within the 3% budget, as before
   const Fit before = fit(g, CompletionMethod::kMirror, loose);
@@ -77,47 +101,34 @@ TEST(MirrorCompletion, TheStrictRefinementMovesTheAxisBackAndCompletesTheBottleB
 }
 
 TEST(MirrorCompletion, RoundObjectsTakeTheirAxisFromTheCentreOfTheirVisibleArcs) {
-  scenegen::ViewParams view;
-  view.azimuth_deg = 10;
-  view.object_yaw_deg = 25;
   for (const char* name : {"bottle", "glass"}) {
-    const auto g = test::generate({name}, view, 21);
-    ReconstructionParams search;
-    search.mirror_round_fit = false;
-    const Fit searched = fit(g, CompletionMethod::kMirror, search);
+    const auto g = generated(name);
+    const Fit searched = fit(g, CompletionMethod::kMirror, search_only());
     const Fit round = fit(g, CompletionMethod::kMirror);
-    // The true axis (the base centre) in the model's frame: on its z axis.
-    const Eigen::Vector3f axis_O = round.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
-    const Eigen::Vector3f axis_searched_O = searched.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
-    RecordProperty(std::string(name) + "_axis_error_mm_round", std::to_string(1000 * axis_O.head<2>().norm()));
-    RecordProperty(std::string(name) + "_axis_error_mm_search", std::to_string(1000 * axis_searched_O.head<2>().norm()));
+    const float error_round = axis_error_m(round, g), error_search = axis_error_m(searched, g);
+    RecordProperty(std::string(name) + "_axis_error_mm_round", std::to_string(1000 * error_round));
+    RecordProperty(std::string(name) + "_axis_error_mm_search", std::to_string(1000 * error_search));
     RecordProperty(std::string(name) + "_completeness_p90_mm_round", std::to_string(1000 * round.completeness.p90));
     RecordProperty(std::string(name) + "_completeness_p90_mm_search", std::to_string(1000 * searched.completeness.p90));
-    EXPECT_LT(axis_O.head<2>().norm(), 0.002f) << name;
+    EXPECT_LT(error_round, 0.002f) << name;
     // Measured: bottle 0.3 mm against 4.7 with the search alone, glass 1.4 against 1.6.
-    if (std::string(name) == "bottle") EXPECT_GT(axis_searched_O.head<2>().norm(), 0.003f);
+    if (std::string(name) == "bottle") {
+      EXPECT_GT(error_search, 0.003f);
+    }
     EXPECT_LE(round.completeness.p90, searched.completeness.p90 + 0.0005) << name;
   }
   // Not round: a box keeps the search (its faces fit no circle).
-  const auto box = test::generate({"toothpaste"}, view, 21);
-  ReconstructionParams search;
-  search.mirror_round_fit = false;
-  EXPECT_EQ(fit(box, CompletionMethod::kMirror).model.mirror_shift_m, fit(box, CompletionMethod::kMirror, search).model.mirror_shift_m);
+  const auto box = generated("toothpaste");
+  EXPECT_EQ(fit(box, CompletionMethod::kMirror).model.mirror_shift_m, fit(box, CompletionMethod::kMirror, search_only()).model.mirror_shift_m);
 }
 
 TEST(HeightFieldMesh, IsClosedAndFollowsTheSaucersDishWhereTheHullCannot) {
-  scenegen::ViewParams view;
-  view.azimuth_deg = 10;
-  view.object_yaw_deg = 25;
-  const auto g = test::generate({"saucer"}, view, 21);
-  ReconstructionParams hf;
-  hf.mesh = MeshMethod::kHeightField;
+  const auto g = generated("saucer");
   const Fit hull = fit(g, CompletionMethod::kMirror);
-  const Fit field = fit(g, CompletionMethod::kMirror, hf);
+  const Fit field = fit(g, CompletionMethod::kMirror, height_field());
   RecordProperty("accuracy_p90_mm_hull", std::to_string(1000 * hull.accuracy.p90));
   RecordProperty("accuracy_p90_mm_heightfield", std::to_string(1000 * field.accuracy.p90));
-  EXPECT_EQ(field.model.mesh_C.open_edge_count(), 0u);
-  EXPECT_GT(field.model.mesh_C.signed_volume(), 0);
+  expect_closed(field.model);
   // The dish is 12 mm deep: the hull's flat top is that far from it, the height field is not
   // (measured: p90 12.6 against 2.7 mm, docs/reconstruction.md).
   EXPECT_GT(hull.accuracy.p90, 0.008);
@@ -136,11 +147,8 @@ TEST(HeightFieldMesh, IsClosedAndFollowsTheSaucersDishWhereTheHullCannot) {
 
 TEST(HeightFieldMesh, BoxStaysClosedAndNearTheTruth) {
   const auto g = test::generate({"toothpaste"}, {}, 21);
-  ReconstructionParams hf;
-  hf.mesh = MeshMethod::kHeightField;
-  const Fit field = fit(g, CompletionMethod::kMirror, hf);
-  EXPECT_EQ(field.model.mesh_C.open_edge_count(), 0u);
-  EXPECT_GT(field.model.mesh_C.signed_volume(), 0);
+  const Fit field = fit(g, CompletionMethod::kMirror, height_field());
+  expect_closed(field.model);
   EXPECT_LT(field.accuracy.p90, 0.006);
   EXPECT_LT(field.completeness.p90, 0.006);
   EXPECT_EQ(parse_mesh_method("heightfield"), MeshMethod::kHeightField);
