@@ -110,17 +110,28 @@ void potential_epsilon(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pws.epsilon(c.data(), n));
 }
 
-/// The closed grasp's wrench-space quality (qhull, 8-edge cones, mu 1): `range(0)` contacts
-/// spread over a sphere.
-void grasp_wrench_quality(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
+/// n contacts spread over a sphere of radius 5 cm (a golden-angle spiral).
+std::vector<GraspContact> sphere_contacts(int n) {
   std::vector<GraspContact> c(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const double z = 1 - (2.0 * i + 1) / n, r = std::sqrt(1 - z * z), a = 2.4 * i;
     c[static_cast<std::size_t>(i)].n_O = Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z);
     c[static_cast<std::size_t>(i)].p_O = 0.05 * c[static_cast<std::size_t>(i)].n_O;
   }
+  return c;
+}
+
+/// The closed grasp's wrench-space quality (qhull, 8-edge cones, mu 1): `range(0)` contacts
+/// spread over a sphere.
+void grasp_wrench_quality(benchmark::State& state) {
+  const std::vector<GraspContact> c = sphere_contacts(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(wrench_quality(c, Eigen::Vector3d::Zero(), 0.05));
+}
+
+/// The same contact sets as grasp_wrench_quality: the hull-free upper bound of epsilon.
+void epsilon_upper_bound(benchmark::State& state) {
+  const std::vector<GraspContact> c = sphere_contacts(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(graspga::epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 0.05));
 }
 
 void build_grids(benchmark::State& state) {
@@ -136,6 +147,7 @@ BENCHMARK_CAPTURE(evaluate, barrett_uniform, std::string("barrett"), false)->Arg
 BENCHMARK_CAPTURE(evaluate_closure, barrett_near, std::string("barrett"), true)->Arg(5000);
 BENCHMARK(potential_epsilon)->Arg(4)->Arg(8)->Arg(19);
 BENCHMARK(grasp_wrench_quality)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(epsilon_upper_bound)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(evaluate, human_near, std::string("human"), true)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, human_uniform, std::string("human"), false)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, parallel_near, std::string("parallel"), true)->Arg(5000);

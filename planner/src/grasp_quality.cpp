@@ -11,10 +11,14 @@ extern "C" {
 
 namespace graspga {
 
-WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre, double radius,
-                             const WrenchQualityParams& p) {
-  WrenchQuality q;
+namespace {
+
+/// The wrenches of unit normal forces on each contact's linearised friction cone, 6 values
+/// each (force, then torque over the radius), one after the other.
+std::vector<double> cone_wrenches(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre,
+                                  double radius, const WrenchQualityParams& p) {
   std::vector<double> w;
+  w.reserve(contacts.size() * static_cast<std::size_t>(p.cone_edges) * 6);
   for (const auto& c : contacts) {
     const Eigen::Vector3d n = -c.n_O.normalized();  // the force pushes into the object
     Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
@@ -27,6 +31,79 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
       for (int i = 0; i < 3; ++i) w.push_back(tau[i]);
     }
   }
+  return w;
+}
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+}  // namespace
+
+double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre, double radius,
+                           const WrenchQualityParams& p, double stop_at) {
+  const std::vector<double> flat = cone_wrenches(contacts, centre, radius, p);
+  const Eigen::Index m = static_cast<Eigen::Index>(flat.size() / 6);
+  if (m == 0) return -1.0;
+  const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> W(flat.data(), 6, m);
+  auto support = [&](const Vector6d& u) { return (u.transpose() * W).maxCoeff(); };
+  // Starts: the 12 axis directions and the 60 of two axes with equal weight.
+  std::vector<std::pair<double, Vector6d>> starts;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b)
+      for (int s = 0; s < (a == b ? 2 : 4); ++s) {
+        Vector6d u = Vector6d::Zero();
+        u[a] = (s & 1) ? -1.0 : 1.0;
+        if (b != a) u[b] = (s & 2) ? -1.0 : 1.0;
+        u.normalize();
+        starts.emplace_back(support(u), u);
+      }
+  std::sort(starts.begin(), starts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  double best = starts.front().first;
+  if (best <= stop_at) return best;
+  // Projected gradient descent of a smoothed maximum (log-sum-exp, sharpened in stages) on
+  // the unit sphere, from the best three starts; the bound is the exact support function at
+  // the best point visited.
+  Eigen::VectorXd e(m);
+  for (std::size_t s = 0; s < std::min<std::size_t>(3, starts.size()); ++s) {
+    Vector6d u = starts[s].second;
+    double step = 0.1;
+    for (double beta : {20.0, 80.0, 320.0}) {
+      auto smooth = [&](const Vector6d& v, Vector6d* grad) {
+        const Eigen::VectorXd proj = (v.transpose() * W).transpose();
+        const double top = proj.maxCoeff();
+        e = (beta * (proj.array() - top)).exp();
+        const double sum = e.sum();
+        if (grad) *grad = W * e / sum;
+        return top + std::log(sum) / beta;
+      };
+      for (int it = 0; it < 15; ++it) {
+        Vector6d g;
+        const double f = smooth(u, &g);
+        g -= g.dot(u) * u;  // tangent to the sphere
+        if (g.norm() < 1e-12) break;
+        bool moved = false;
+        for (int tries = 0; tries < 6 && !moved; ++tries) {
+          const Vector6d v = (u - step * g).normalized();
+          if (smooth(v, nullptr) < f) {
+            u = v;
+            moved = true;
+            step *= 1.5;
+          } else {
+            step *= 0.3;
+          }
+        }
+        if (!moved) break;
+        best = std::min(best, support(u));
+        if (best <= stop_at) return best;
+      }
+    }
+  }
+  return best;
+}
+
+WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre, double radius,
+                             const WrenchQualityParams& p) {
+  WrenchQuality q;
+  std::vector<double> w = cone_wrenches(contacts, centre, radius, p);
   q.wrenches = static_cast<int>(w.size() / 6);
   if (q.wrenches < 7) return q;  // a 6D hull needs at least 7 points
   qhT qh_qh;

@@ -1,6 +1,7 @@
 #include "graspga/planner/pipeline.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <random>
 #include <thread>
@@ -43,10 +44,32 @@ PlannedGrasp execute_pregrasp(const Evaluator& ev, const PlanRequest& req, Pregr
   return g;
 }
 
-/// The executed grasp's score: FCL on the closed hand, and its wrench space.
+/// PlannedGrasp::closure_bound of a closed grasp; the search stops once it is at most stop_at.
+double closure_bound(const Evaluator& ev, const PlanRequest& req, const ClosedGrasp& closed,
+                     double stop_at = -std::numeric_limits<double>::infinity()) {
+  return epsilon_upper_bound(closed.contacts, ev.object().centre_O, torque_radius(ev), req.wrench, stop_at);
+}
+
+/// The executed grasp's wrench space, from its hull (qhull, 5-45 ms).
+void build_wrench_hull(const Evaluator& ev, const PlanRequest& req, PlannedGrasp& g) {
+  g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, torque_radius(ev), req.wrench);
+  g.wrench_hull = true;
+}
+
+/// The executed grasp's score: FCL on the closed hand, and its wrench space. The hull is
+/// built only for a closed hand that is collision-free and whose bound leaves force closure
+/// possible: the others do not hold whatever their epsilon, which is all that the ranking and
+/// the refinement need (the grasps reported get their hull at the end).
 void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const PlanRequest& req, PlannedGrasp& g) {
   g.closed_collision_free = !fcl.check(g.closed.state).any();
-  g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, torque_radius(ev), req.wrench);
+  g.closure_bound = closure_bound(ev, req, g.closed);
+  if (g.closed_collision_free && g.closure_bound > 0) {
+    build_wrench_hull(ev, req, g);
+  } else {
+    g.quality = WrenchQuality{};
+    g.quality.wrenches = static_cast<int>(g.closed.contacts.size()) * req.wrench.cone_edges;
+    g.wrench_hull = false;
+  }
 }
 
 /// The epsilon ranking: grasps that hold on the model first; among them those whose start
@@ -57,11 +80,13 @@ std::tuple<bool, bool, double> ranking_key(const PlannedGrasp& g) {
 }
 
 /// How close an executed grasp is to holding, for the refinement's hill climb: the ranking
-/// key, except that grasps that do not hold are told apart by the signed margin of their
-/// wrench space (minus the origin's distance beyond the hull) where the ranking has 0, and
-/// -10 for a closed hand that collides. For grasps that hold the two agree.
+/// key, except that grasps that do not hold are told apart by their closure bound (the
+/// potential epsilon of their contacts: negative when some direction of 72 has every wrench
+/// behind it) where the ranking has 0, and -10 for a closed hand that collides. For grasps
+/// that hold the two agree.
 std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
-  return {g.holds(), g.start.clear, g.closed_collision_free ? g.quality.margin : -10.0};
+  if (!g.closed_collision_free) return {false, g.start.clear, -10.0};
+  return {g.holds(), g.start.clear, g.holds() ? g.quality.epsilon : g.closure_bound};
 }
 
 /// PlanRequest::refine_candidates: each of the first grasps gets its own hill climb with its
@@ -69,13 +94,10 @@ std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
 void refine_executed(const Evaluator& ev, const GraspObjective& objective, const CollisionChecker& fcl,
                      std::vector<PlannedGrasp>& grasps, const PlanRequest& req) {
   const GeneBounds& b = objective.bounds();
-  const double radius = torque_radius(ev);
   const std::size_t n = std::min(grasps.size(), req.refine_candidates);
   auto climb = [&](std::size_t i, EvalWorkspace& ws) {
     std::mt19937_64 rng(run_seed(req.seed, 1000 + static_cast<int>(i)));
     std::normal_distribution<double> normal(0.0, 1.0);
-    const PotentialWrenchSpace bound(req.wrench.friction);
-    std::vector<PotentialContact> pc;
     PlannedGrasp& best = grasps[i];
     auto best_key = closeness(best);
     for (int step = 0; step < req.refine_steps; ++step) {
@@ -86,17 +108,12 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
       if (make_pregrasp(ev, fcl, ws, genes, req.max_q_mm, p) != PregraspCheck::kOk) continue;
       PlannedGrasp g = execute_pregrasp(ev, req, std::move(p));
       // While the best holds, a grasp can only win with a start as clear and a larger
-      // epsilon; the potential epsilon of its contacts is an upper bound of that (circular
-      // cones contain the 8-edge ones; 72 directions bound the minimum from above), so
-      // qhull is skipped when that bound cannot win. The result is the same.
+      // epsilon; its closure bound is an upper bound of that, so it is not scored when the
+      // bound cannot win. The result is the same.
       if (std::get<0>(best_key)) {
         if (std::get<1>(best_key) && !g.start.clear) continue;
-        if (g.start.clear == std::get<1>(best_key)) {
-          pc.clear();
-          for (const auto& c : g.closed.contacts)
-            pc.push_back({(c.p_O - ev.object().centre_O) / radius, -c.n_O.normalized(), 1.0});
-          if (pc.empty() || bound.epsilon(pc.data(), static_cast<int>(pc.size())) <= std::get<2>(best_key)) continue;
-        }
+        if (g.start.clear == std::get<1>(best_key) && closure_bound(ev, req, g.closed, std::get<2>(best_key)) <= std::get<2>(best_key))
+          continue;
       }
       score_grasp(ev, fcl, req, g);
       const auto key = closeness(g);
@@ -212,6 +229,8 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
     }
   }
   if (out.grasps.size() > req.top) out.grasps.resize(req.top);
+  for (auto& g : out.grasps)  // the reported grasps' wrench spaces in full (volume, margin)
+    if (!g.wrench_hull) build_wrench_hull(ev, req, g);
   out.search_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.finish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   return out;

@@ -245,6 +245,42 @@ std::vector<PotentialContact> potential_on_sphere(const std::vector<Eigen::Vecto
   return out;
 }
 
+TEST(WrenchQuality, UpperBoundIsNeverBelowTheHullsEpsilonAndProvesNoClosure) {
+  // Random grasps of 2 to 8 contacts on a sphere (torque scale 1), with qhull as the truth.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0, 1);
+  int closures = 0, proven = 0, open = 0, tight = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Eigen::Vector3d> dirs;
+    const int n = 2 + trial % 7;
+    for (int i = 0; i < n; ++i) dirs.emplace_back(N(rng), N(rng), N(rng) + (trial % 3 == 0 ? 2.5 : 0.0));
+    const auto c = on_sphere(dirs);
+    WrenchQualityParams p;
+    p.friction = trial % 2 ? 1.0 : 0.4;
+    const WrenchQuality q = wrench_quality(c, Eigen::Vector3d::Zero(), 1.0, p);
+    const double ub = epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, p);
+    if (q.force_closure) {
+      ++closures;
+      EXPECT_GE(ub, q.epsilon - 1e-9) << "trial " << trial;
+      tight += ub < 1.5 * q.epsilon;
+    } else {
+      ++open;
+      proven += ub <= 0;
+    }
+    // With a threshold the search may stop early, but only below it.
+    const double stopped = epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, p, 0.5 * ub);
+    if (q.force_closure) EXPECT_GE(stopped, q.epsilon - 1e-9);
+    EXPECT_GE(stopped, ub - 1e-12);
+  }
+  ASSERT_GT(closures, 40);
+  ASSERT_GT(open, 40);
+  EXPECT_GT(proven, 0.8 * open) << "grasps without closure that the bound proves open";
+  EXPECT_GT(tight, 0.6 * closures) << "bounds within 1.5 x the hull's epsilon";
+  EXPECT_EQ(epsilon_upper_bound({}, Eigen::Vector3d::Zero(), 1.0), -1.0);
+  // Two antipodal contacts: no torque about their axis, so the bound is (at most) 0.
+  EXPECT_LE(epsilon_upper_bound(on_sphere({{1, 0, 0}, {-1, 0, 0}}), Eigen::Vector3d::Zero(), 1.0), 1e-9);
+}
+
 TEST(PotentialWrenchSpace, OpposingContactsOnASphereAreInClosure) {
   const double s = std::sqrt(3.0) / 2;
   const std::vector<std::vector<Eigen::Vector3d>> grasps{

@@ -6,6 +6,7 @@
 /// radius of the largest origin-centred ball inside it (0 without force closure); volume is
 /// its 6D volume. Object frame O, metres; torques divided by the object's radius.
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,17 @@ struct WrenchQuality {
 /// distance from it to the surface (torque scale).
 WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O, double radius_m,
                              const WrenchQualityParams& params = {});
+
+/// An upper bound of wrench_quality(...).epsilon that needs no hull: the smallest support
+/// function value h(u) = max_i w_i . u found over unit 6D directions u by a local search
+/// (a fixed set of 72 starts, then projected gradient descent on a smoothed maximum from the
+/// best few). Every unit u gives h(u) >= epsilon, so the bound is valid however the search
+/// ends; a value <= 0 proves that the grasp is not in force closure. The search stops as soon
+/// as it finds a value <= stop_at. Tens of microseconds, against milliseconds for the hull;
+/// meant to skip hulls that cannot matter.
+double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
+                           double radius_m, const WrenchQualityParams& params = {},
+                           double stop_at = -std::numeric_limits<double>::infinity());
 
 struct ClosedGrasp {
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< hand base after the approach

@@ -83,6 +83,13 @@ struct PlannedGrasp {
   double approach_max_m = 0;  ///< the guarded approach's longest travel from `start`
   ClosedGrasp closed;
   WrenchQuality quality;
+  /// epsilon_upper_bound of the closed grasp's contacts: at least quality.epsilon; at most 0
+  /// proves the grasp is not in force closure (then it is minus a lower bound of the origin's
+  /// distance to the wrench hull). The hull (qhull, milliseconds) is built only where it can
+  /// matter and for the grasps reported; wrench_hull says whether `quality` came from it.
+  /// -1 without contacts.
+  double closure_bound = -1;
+  bool wrench_hull = false;
   bool closed_collision_free = false;  ///< FCL, the closed hand against the object and the table
   int robust_trials = 0, robust_holds = 0;  ///< shifted executions tried / in force closure
   int refined_steps = 0;  ///< accepted steps of the refinement (PlanRequest::refine_steps)
