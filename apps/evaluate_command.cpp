@@ -64,6 +64,7 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--refine-sigma", o.refine_sigma, "refinement step: standard deviation as a fraction of each gene's range")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  o.escalation.add_to(cmd);
   cmd->add_option("--mesh", o.mesh, "object model mesh: hull, heightfield, poisson or greedy (docs/reconstruction.md)")
       ->capture_default_str();
   cmd->add_option("--clearance", o.clearance_mm, "distance the hand keeps from the object model and the table while "
@@ -153,6 +154,7 @@ int run_evaluate(const EvaluateOptions& o) {
   common.refine_candidates = static_cast<std::size_t>(o.refine);
   common.refine_steps = o.refine_steps;
   common.refine_sigma = o.refine_sigma;
+  o.escalation.apply_to(common);
   common.wrench.friction = o.friction;
   ReconstructionParams recon;
   recon.mesh = parse_mesh_method(o.mesh);

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "graspga/planner/pipeline.hpp"
+
+#include "escalation_options.hpp"
 #include "graspga/scenegen/scenegen.hpp"
 
 namespace graspga::app {
@@ -32,6 +34,7 @@ struct EvaluateOptions {
   int refine = static_cast<int>(PlanRequest{}.refine_candidates);
   int refine_steps = PlanRequest{}.refine_steps;
   double refine_sigma = PlanRequest{}.refine_sigma;
+  EscalationOptions escalation;
   double closure_opposition_mm = 0;
   std::string out = "out/evaluate";
   bool quiet = false;

@@ -74,6 +74,7 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
                                        "hill climb (perturbed, executed again, kept when closer to holding); 0: off")
       ->capture_default_str()->check(CLI::Range(0, 1000));
   cmd->add_option("--refine-steps", o.refine_steps, "steps of each refinement")->capture_default_str()->check(CLI::Range(0, 10000));
+  o.escalation.add_to(cmd);
   cmd->add_option("--hidden-margin", o.hidden_margin_mm, "extra distance the search keeps from the model's inferred "
                                                          "(unseen) side, mm")
       ->capture_default_str()->check(CLI::Range(0.0, 50.0));
@@ -151,7 +152,7 @@ int run_plan(PlanOptions& o) {
   if (o.paper) {
     const std::pair<const char*, const char*> preset[] = {{"--objective", "q"},  {"--rank-by", "q"},  {"--space", "paper"},
                                                          {"--clearance", "1"}, {"--standoff", "0"}, {"--restarts", "1"},
-                                                         {"--refine", "0"}};
+                                                         {"--refine", "0"}, {"--escalate-below", "0"}};
     for (const auto& [name, value] : preset) {
       CLI::Option* opt = o.command->get_option(name);
       if (opt->count() > 0) continue;
@@ -212,6 +213,7 @@ int run_plan(PlanOptions& o) {
   req.restarts = o.restarts;
   req.refine_candidates = static_cast<std::size_t>(o.refine);
   req.refine_steps = o.refine_steps;
+  o.escalation.apply_to(req);
   req.wrench.friction = o.friction;
   const std::int64_t budget = stop.max_evaluations ? stop.max_evaluations : stop.max_generations * (o.population + 2);
   ProgressBar bar(!o.quiet, budget);
@@ -243,10 +245,11 @@ int run_plan(PlanOptions& o) {
                {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
   j["planner"] = {{"name", result.planner}, {"objective", to_string(req.objective.kind)}, {"rank_by", o.rank_by}, {"seed", o.seed}, {"threads", threads}, {"population", o.population},
                   {"p_crossover", o.p_crossover}, {"p_mutation", o.p_mutation}, {"space", o.space},
-                  {"restarts", o.restarts}, {"refine", o.refine}, {"refine_steps", o.refine_steps}, {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
+                  {"restarts", o.restarts}, {"refine", o.refine}, {"refine_steps", o.refine_steps}, {"escalate_below", o.escalation.below}, {"escalate", o.escalation.candidates}, {"escalate_steps", o.escalation.steps}, {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
                   {"clearance_m", 0.001 * o.clearance_mm},
                   {"budget", {{"evaluations", stop.max_evaluations}, {"generations", stop.max_generations}, {"seconds", stop.max_seconds}}},
-                  {"status", to_string(result.status)}, {"evaluations", result.evaluations}, {"generations", result.generations}};
+                  {"status", to_string(result.status)}, {"evaluations", result.evaluations}, {"generations", result.generations},
+                  {"escalated", plan.escalated}};
   j["object"] = {{"id", target}, {"X_CO", pose_json(X_CO)}, {"extent_O_m", vec3(object.extent_O_m)}, {"radius_m", object.radius_m},
                  {"points", model.points_C.size()}, {"observed_points", model.observed_count()},
                  {"mesh_triangles", model.mesh_C.triangles.size()}};
@@ -441,6 +444,10 @@ int run_plan(PlanOptions& o) {
                 << "): " << improved << " of the " << plan.grasps.size() << " reported improved on the model; " << holding
                 << " hold on the model\n";
     }
+    if (plan.escalated)
+      std::cout << "escalation: the best grasp was weak on the model (no force closure, or epsilon below "
+                << req.escalate_below << "), so the best " << req.escalate_candidates << " climbed "
+                << req.escalate_steps << " steps more\n";
     for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
     std::cout << plan.grasps.size() << " pregrasp(s) written to " << (fs::path(o.out) / "grasps.json").string() << " in "
               << static_cast<int>(ms(t0, t7)) << " ms\n";

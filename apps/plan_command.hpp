@@ -5,6 +5,8 @@
 
 #include "graspga/planner/pipeline.hpp"
 
+#include "escalation_options.hpp"
+
 #include "segment_command.hpp"
 
 namespace graspga::app {
@@ -32,6 +34,7 @@ struct PlanOptions {
   int restarts = PlanRequest{}.restarts;
   int refine = static_cast<int>(PlanRequest{}.refine_candidates);
   int refine_steps = PlanRequest{}.refine_steps;
+  EscalationOptions escalation;
   int candidates = static_cast<int>(PlanRequest{}.epsilon_candidates);
   double hidden_margin_mm = 0;
   double closure_weight_mm = PlanRequest{}.objective.closure_weight_mm;

@@ -89,18 +89,20 @@ std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
   return {g.holds(), g.start.clear, g.holds() ? g.quality.epsilon : g.closure_bound};
 }
 
-/// PlanRequest::refine_candidates: each of the first grasps gets its own hill climb with its
-/// own random stream, so the result does not depend on the thread count.
+/// PlanRequest::refine_candidates (and the escalation): each of the first `count` grasps
+/// climbs `steps` steps with its own random stream (stream_base + its rank), so the result
+/// does not depend on the thread count.
 void refine_executed(const Evaluator& ev, const GraspObjective& objective, const CollisionChecker& fcl,
-                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req) {
+                     std::vector<PlannedGrasp>& grasps, const PlanRequest& req, std::size_t count, int steps,
+                     int stream_base) {
   const GeneBounds& b = objective.bounds();
-  const std::size_t n = std::min(grasps.size(), req.refine_candidates);
+  const std::size_t n = std::min(grasps.size(), count);
   auto climb = [&](std::size_t i, EvalWorkspace& ws) {
-    std::mt19937_64 rng(run_seed(req.seed, 1000 + static_cast<int>(i)));
+    std::mt19937_64 rng(run_seed(req.seed, stream_base + static_cast<int>(i)));
     std::normal_distribution<double> normal(0.0, 1.0);
     PlannedGrasp& best = grasps[i];
     auto best_key = closeness(best);
-    for (int step = 0; step < req.refine_steps; ++step) {
+    for (int step = 0; step < steps; ++step) {
       std::vector<double> genes = best.pregrasp.genes;
       for (std::size_t k = 0; k < genes.size(); ++k) genes[k] += req.refine_sigma * (b.upper[k] - b.lower[k]) * normal(rng);
       objective.repair(genes.data());
@@ -204,7 +206,13 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
     };
     std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     if (req.refine_candidates > 0 && req.refine_steps > 0) {
-      refine_executed(ev, objective, fcl, out.grasps, req);
+      refine_executed(ev, objective, fcl, out.grasps, req, req.refine_candidates, req.refine_steps, 1000);
+      std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    }
+    if (req.escalate_below > 0 && req.escalate_candidates > 0 && req.escalate_steps > 0 && !out.grasps.empty() &&
+        (!out.grasps.front().holds() || out.grasps.front().quality.epsilon < req.escalate_below)) {
+      out.escalated = true;
+      refine_executed(ev, objective, fcl, out.grasps, req, req.escalate_candidates, req.escalate_steps, 2000);
       std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     }
     if (req.robust_shift_m > 0) {

@@ -376,6 +376,8 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
   req.epsilon_candidates = 10;
   req.top = 10;
   req.seed = 3;
+  req.refine_candidates = 0;
+  req.escalate_below = 0;
   const PlanOutcome plain = plan_grasps(scene.ev, req);
   req.refine_candidates = 4;
   req.refine_steps = 15;
@@ -396,6 +398,50 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
     EXPECT_EQ(refined.grasps[i].pregrasp.genes, refined2.grasps[i].pregrasp.genes) << i;
     EXPECT_EQ(refined.grasps[i].quality.epsilon, refined2.grasps[i].quality.epsilon) << i;
   }
+}
+
+TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
+  const GripperAndBox scene;
+  PlanRequest req;
+  req.stop.max_evaluations = 4000;
+  req.restarts = 1;
+  req.epsilon_candidates = 10;
+  req.top = 10;
+  req.seed = 3;
+  req.refine_candidates = 2;
+  req.refine_steps = 5;
+  req.escalate_below = 0;
+  const PlanOutcome refined = plan_grasps(scene.ev, req);
+  ASSERT_FALSE(refined.grasps.empty());
+  EXPECT_FALSE(refined.escalated);
+  const double eps = refined.grasps[0].quality.epsilon;
+  // Below the threshold: the escalation runs, the top grasp is at least as good, and the
+  // result does not depend on the thread count.
+  req.escalate_below = eps + 1.0;
+  req.escalate_candidates = 6;
+  req.escalate_steps = 10;
+  const PlanOutcome escalated = plan_grasps(scene.ev, req);
+  req.threads = 2;
+  const PlanOutcome escalated2 = plan_grasps(scene.ev, req);
+  EXPECT_TRUE(escalated.escalated);
+  auto key = [](const PlannedGrasp& g) {
+    return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
+  };
+  EXPECT_GE(key(escalated.grasps[0]), key(refined.grasps[0]));
+  int accepted = 0, before = 0;
+  for (const auto& g : escalated.grasps) accepted += g.refined_steps;
+  for (const auto& g : refined.grasps) before += g.refined_steps;
+  EXPECT_GT(accepted, before);
+  ASSERT_EQ(escalated.grasps.size(), escalated2.grasps.size());
+  for (std::size_t i = 0; i < escalated.grasps.size(); ++i)
+    EXPECT_EQ(escalated.grasps[i].pregrasp.genes, escalated2.grasps[i].pregrasp.genes) << i;
+  // A top grasp that holds at or above the threshold: nothing more is done.
+  ASSERT_TRUE(refined.grasps[0].holds());
+  req.threads = 1;
+  req.escalate_below = eps;
+  const PlanOutcome same = plan_grasps(scene.ev, req);
+  EXPECT_FALSE(same.escalated);
+  EXPECT_EQ(same.grasps[0].pregrasp.genes, refined.grasps[0].pregrasp.genes);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ struct PlanRequest {
     r.restarts = 1;
     r.refine_candidates = 0;
     r.refine_steps = 0;
+    r.escalate_below = 0;
     return r;
   }
   std::string planner = "ga";
@@ -73,6 +74,14 @@ struct PlanRequest {
   std::size_t refine_candidates = 8;
   int refine_steps = 20;
   double refine_sigma = 0.01;
+  /// With epsilon ranking: when after the refinement the best grasp does not hold on the
+  /// model, or holds with an epsilon below `escalate_below`, the planner tries harder: the
+  /// best `escalate_candidates` grasps each climb `escalate_steps` more steps (those already
+  /// refined go on from where they were). A weak grasp on the model rarely holds on the real
+  /// object (docs/holding.md); this costs time only where it is needed. 0: off.
+  double escalate_below = 0.05;
+  std::size_t escalate_candidates = 40;
+  int escalate_steps = 40;
   std::size_t robust_candidates = 10;
   ProgressCallback progress;
 };
@@ -92,7 +101,7 @@ struct PlannedGrasp {
   bool wrench_hull = false;
   bool closed_collision_free = false;  ///< FCL, the closed hand against the object and the table
   int robust_trials = 0, robust_holds = 0;  ///< shifted executions tried / in force closure
-  int refined_steps = 0;  ///< accepted steps of the refinement (PlanRequest::refine_steps)
+  int refined_steps = 0;  ///< accepted steps of the refinement (PlanRequest::refine_steps) and the escalation
   bool holds() const { return closed_collision_free && quality.force_closure; }
 };
 
@@ -100,6 +109,7 @@ struct PlanOutcome {
   OptimizerResult search;
   PregraspSelection selection;      ///< counts of the verification
   std::vector<PlannedGrasp> grasps; ///< ranked, at most `top`
+  bool escalated = false;           ///< PlanRequest::escalate_below triggered the escalation
   double search_ms = 0, finish_ms = 0;
 };
 
