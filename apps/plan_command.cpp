@@ -330,12 +330,14 @@ int run_plan(PlanOptions& o) {
     if (reasons.empty()) reasons.push_back("every candidate found collides with the object or the table: try another --seed or a larger budget");
     j["diagnosis"] = reasons;
   }
-  // Grasps were found, but none holds on the model: say so, and what may help.
+  // Grasps were found, but none holds on the model, or the best holds only weakly: say so,
+  // and what may help.
   std::vector<std::string> warnings;
-  if (!plan.grasps.empty() && req.rank_by_epsilon &&
-      std::none_of(plan.grasps.begin(), plan.grasps.end(), [](const PlannedGrasp& g) { return g.holds(); })) {
-    std::string w = "none of the " + std::to_string(plan.grasps.size()) + " grasps holds on the model (force closure with the "
-                    "closed hand collision-free): they are the nearest found";
+  if (!plan.grasps.empty() && req.rank_by_epsilon) {
+    const bool none_hold =
+        std::none_of(plan.grasps.begin(), plan.grasps.end(), [](const PlannedGrasp& g) { return g.holds(); });
+    const double eps = plan.grasps.front().quality.epsilon;
+    const bool weak = !none_hold && req.escalate_below > 0 && eps < req.escalate_below;
     std::vector<std::string> names;  // the other hands on the search path
     for (const auto& path : list_hands()) {
       const std::string name = fs::path(path).stem().string();
@@ -343,12 +345,21 @@ int run_plan(PlanOptions& o) {
     }
     std::string others;
     for (const auto& name : names) others += (others.empty() ? "" : " or ") + name;
+    std::string hint;
     if (object.extent_O_m.z() < 0.03)
-      w += "; the object is " + std::to_string(static_cast<int>(1000 * object.extent_O_m.z())) + " mm tall, and flat "
-           "objects are often beyond a hand (the bundled Barrett's open fingertips point inwards): try --hand " + others;
+      hint = "; the object is " + std::to_string(static_cast<int>(1000 * object.extent_O_m.z())) + " mm tall, and flat "
+             "objects are often beyond a hand (the bundled Barrett's open fingertips point inwards): try --hand " + others;
     else
-      w += "; try a larger budget (--evaluations), another --seed, or --hand " + others;
-    warnings.push_back(w);
+      hint = "; try a larger budget (--evaluations), another --seed, or --hand " + others;
+    if (none_hold) {
+      warnings.push_back("none of the " + std::to_string(plan.grasps.size()) + " grasps holds on the model (force closure "
+                         "with the closed hand collision-free): they are the nearest found" + hint);
+    } else if (weak) {
+      std::ostringstream e;
+      e << std::setprecision(2) << eps << " < " << req.escalate_below;
+      warnings.push_back("the best grasp holds on the model only weakly (epsilon " + e.str() + ", --escalate-below): a "
+                         "few millimetres of error in the model can undo it on the real object" + hint);
+    }
   }
   if (!warnings.empty()) j["warnings"] = warnings;
   std::ofstream(out_path("convergence.csv")) << [&] {

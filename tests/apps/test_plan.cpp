@@ -282,6 +282,7 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   EXPECT_EQ(j["planner"]["space"], "paper");
   EXPECT_EQ(j["planner"]["restarts"], 1);
   EXPECT_EQ(j["planner"]["refine"], 0);  // the paper's grasps are the search's, unrefined
+  EXPECT_EQ(j["planner"]["escalate_below"].get<double>(), 0.0);  // nor escalated
   EXPECT_EQ(j["planner"]["standoff_m"].get<double>(), 0.0);
   // Ranked by Q, and closed where the search left it (no approach).
   const auto& p = j["pregrasps"];
@@ -300,7 +301,8 @@ TEST(Plan, WarnsWhenNoGraspHoldsOnTheModel) {
   // not hold (docs/holding.md, "Flat objects"); object 3 is the glass, which it does.
   const std::string mixed = std::string(GRASPGA_SOURCE_DIR) + "/data/samples/mixed/depth.png";
   const std::string out = test::temp_dir("plan_warn");
-  Result r = graspga("plan " + mixed + " --object 0 --out " + out);
+  // Without the escalation none of the saucer's grasps holds on the model.
+  Result r = graspga("plan " + mixed + " --object 0 --escalate-below 0 --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;  // grasps were found: not an error
   auto j = load(out + "/grasps.json");
   ASSERT_TRUE(j.contains("warnings"));
@@ -309,9 +311,21 @@ TEST(Plan, WarnsWhenNoGraspHoldsOnTheModel) {
   EXPECT_NE(w.find("--hand human or parallel"), std::string::npos) << w;
   EXPECT_NE(r.out.find("warning: none of the"), std::string::npos) << r.out;
   for (const auto& g : j["pregrasps"]) EXPECT_FALSE(g["closed_grasp"]["force_closure"].get<bool>() && g["closed_grasp"]["collision_free"].get<bool>());
+  // With it (the default) the best grasp holds on the model, but weakly: that is said too.
+  r = graspga("plan " + mixed + " --object 0 -q --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = load(out + "/grasps.json");
+  EXPECT_TRUE(j["planner"]["escalated"].get<bool>());
+  ASSERT_TRUE(j.contains("warnings"));
+  const auto& top = j["pregrasps"][0]["closed_grasp"];
+  EXPECT_TRUE(top["force_closure"].get<bool>() && top["collision_free"].get<bool>());
+  EXPECT_LT(top["epsilon"].get<double>(), 0.05);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("holds on the model only weakly"), std::string::npos);
   r = graspga("plan " + mixed + " --object 3 -q --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_FALSE(load(out + "/grasps.json").contains("warnings"));
+  j = load(out + "/grasps.json");
+  EXPECT_FALSE(j.contains("warnings"));
+  EXPECT_FALSE(j["planner"]["escalated"].get<bool>());
 }
 
 TEST(Plan, RealMugRecording) {

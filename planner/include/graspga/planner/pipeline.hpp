@@ -81,7 +81,7 @@ struct PlanRequest {
   /// object (docs/holding.md); this costs time only where it is needed. 0: off.
   double escalate_below = 0.05;
   std::size_t escalate_candidates = 40;
-  int escalate_steps = 40;
+  int escalate_steps = 80;
   std::size_t robust_candidates = 10;
   ProgressCallback progress;
 };
