@@ -69,8 +69,8 @@ struct PlanRequest {
   /// ranking) are refined by a hill climb of `refine_steps` steps each: the genes perturbed
   /// (normal, `refine_sigma` x each gene's range), the pregrasp FCL-checked and executed like
   /// the others, kept when it comes closer to holding on the model (holds, then a clear
-  /// start, then epsilon, or for grasps that do not hold yet the signed potential epsilon of
-  /// their contacts). 0: off.
+  /// start, then epsilon, or for grasps that do not hold yet their closure bound,
+  /// PlannedGrasp::closure_bound). 0: off.
   std::size_t refine_candidates = 8;
   int refine_steps = 20;
   double refine_sigma = 0.01;
