@@ -269,7 +269,9 @@ TEST(WrenchQuality, UpperBoundIsNeverBelowTheHullsEpsilonAndProvesNoClosure) {
     }
     // With a threshold the search may stop early, but only below it.
     const double stopped = epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, p, 0.5 * ub);
-    if (q.force_closure) EXPECT_GE(stopped, q.epsilon - 1e-9);
+    if (q.force_closure) {
+      EXPECT_GE(stopped, q.epsilon - 1e-9);
+    }
     EXPECT_GE(stopped, ub - 1e-12);
   }
   ASSERT_GT(closures, 40);
