@@ -57,14 +57,9 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
   cmd->add_option("--robust-shift", o.robust_shift_mm, "with epsilon ranking: re-execute the best grasps from starts "
                                                       "shifted this much sideways and prefer those that still hold, mm; 0: off")
       ->capture_default_str();
-  cmd->add_option("--refine", o.refine, "with epsilon ranking: refine the best N executed grasps by a hill climb "
-                                       "on the model (perturbed, executed again, kept when closer to holding); 0: off")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  cmd->add_option("--refine-steps", o.refine_steps, "steps of each refinement hill climb")->capture_default_str()
-      ->check(CLI::Range(0, 10000));
+  o.refinement.add_to(cmd);
   cmd->add_option("--refine-sigma", o.refine_sigma, "refinement step: standard deviation as a fraction of each gene's range")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  o.escalation.add_to(cmd);
   cmd->add_option("--mesh", o.mesh, "object model mesh: hull, heightfield, poisson or greedy (docs/reconstruction.md)")
       ->capture_default_str();
   cmd->add_option("--clearance", o.clearance_mm, "distance the hand keeps from the object model and the table while "
@@ -151,10 +146,8 @@ int run_evaluate(const EvaluateOptions& o) {
   common.standoff_m = 0.001 * o.standoff_mm;
   common.restarts = o.restarts;
   common.robust_shift_m = 0.001 * o.robust_shift_mm;
-  common.refine_candidates = static_cast<std::size_t>(o.refine);
-  common.refine_steps = o.refine_steps;
+  o.refinement.apply_to(common);
   common.refine_sigma = o.refine_sigma;
-  o.escalation.apply_to(common);
   common.wrench.friction = o.friction;
   ReconstructionParams recon;
   recon.mesh = parse_mesh_method(o.mesh);

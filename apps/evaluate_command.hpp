@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "graspga/planner/pipeline.hpp"
-
-#include "escalation_options.hpp"
 #include "graspga/scenegen/scenegen.hpp"
+
+#include "refinement_options.hpp"
 
 namespace graspga::app {
 
@@ -31,10 +31,8 @@ struct EvaluateOptions {
   int restarts = PlanRequest{}.restarts;
   double hidden_margin_mm = 0;
   double robust_shift_mm = 0;
-  int refine = static_cast<int>(PlanRequest{}.refine_candidates);
-  int refine_steps = PlanRequest{}.refine_steps;
   double refine_sigma = PlanRequest{}.refine_sigma;
-  EscalationOptions escalation;
+  RefinementOptions refinement;
   double closure_opposition_mm = 0;
   std::string out = "out/evaluate";
   bool quiet = false;

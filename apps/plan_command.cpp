@@ -70,11 +70,7 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
       ->capture_default_str()->check(CLI::Range(0.0, 200.0));
   cmd->add_option("--restarts", o.restarts, "independent GA runs sharing the budget, their candidates pooled")
       ->capture_default_str()->check(CLI::Range(1, 64));
-  cmd->add_option("--refine", o.refine, "with --rank-by epsilon: the best N executed grasps are refined on the model by a "
-                                       "hill climb (perturbed, executed again, kept when closer to holding); 0: off")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  cmd->add_option("--refine-steps", o.refine_steps, "steps of each refinement")->capture_default_str()->check(CLI::Range(0, 10000));
-  o.escalation.add_to(cmd);
+  o.refinement.add_to(cmd);
   cmd->add_option("--hidden-margin", o.hidden_margin_mm, "extra distance the search keeps from the model's inferred "
                                                          "(unseen) side, mm")
       ->capture_default_str()->check(CLI::Range(0.0, 50.0));
@@ -211,9 +207,7 @@ int run_plan(PlanOptions& o) {
   req.objective.closure_weight_mm = o.closure_weight_mm;
   req.standoff_m = 0.001 * o.standoff_mm;
   req.restarts = o.restarts;
-  req.refine_candidates = static_cast<std::size_t>(o.refine);
-  req.refine_steps = o.refine_steps;
-  o.escalation.apply_to(req);
+  o.refinement.apply_to(req);
   req.wrench.friction = o.friction;
   const std::int64_t budget = stop.max_evaluations ? stop.max_evaluations : stop.max_generations * (o.population + 2);
   ProgressBar bar(!o.quiet, budget);
@@ -245,7 +239,9 @@ int run_plan(PlanOptions& o) {
                {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
   j["planner"] = {{"name", result.planner}, {"objective", to_string(req.objective.kind)}, {"rank_by", o.rank_by}, {"seed", o.seed}, {"threads", threads}, {"population", o.population},
                   {"p_crossover", o.p_crossover}, {"p_mutation", o.p_mutation}, {"space", o.space},
-                  {"restarts", o.restarts}, {"refine", o.refine}, {"refine_steps", o.refine_steps}, {"escalate_below", o.escalation.below}, {"escalate", o.escalation.candidates}, {"escalate_steps", o.escalation.steps}, {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
+                  {"restarts", o.restarts}, {"refine", o.refinement.refine}, {"refine_steps", o.refinement.refine_steps},
+                  {"escalate_below", o.refinement.escalate_below}, {"escalate", o.refinement.escalate}, {"escalate_steps", o.refinement.escalate_steps},
+                  {"standoff_m", 0.001 * o.standoff_mm}, {"hidden_margin_m", 0.001 * o.hidden_margin_mm},
                   {"clearance_m", 0.001 * o.clearance_mm},
                   {"budget", {{"evaluations", stop.max_evaluations}, {"generations", stop.max_generations}, {"seconds", stop.max_seconds}}},
                   {"status", to_string(result.status)}, {"evaluations", result.evaluations}, {"generations", result.generations},

@@ -5,8 +5,7 @@
 
 #include "graspga/planner/pipeline.hpp"
 
-#include "escalation_options.hpp"
-
+#include "refinement_options.hpp"
 #include "segment_command.hpp"
 
 namespace graspga::app {
@@ -32,9 +31,7 @@ struct PlanOptions {
   std::string rank_by = PlanRequest{}.rank_by_epsilon ? "epsilon" : "q";
   double standoff_mm = 1000.0 * PlanRequest{}.standoff_m;
   int restarts = PlanRequest{}.restarts;
-  int refine = static_cast<int>(PlanRequest{}.refine_candidates);
-  int refine_steps = PlanRequest{}.refine_steps;
-  EscalationOptions escalation;
+  RefinementOptions refinement;
   int candidates = static_cast<int>(PlanRequest{}.epsilon_candidates);
   double hidden_margin_mm = 0;
   double closure_weight_mm = PlanRequest{}.objective.closure_weight_mm;

@@ -1,5 +1,7 @@
 #include "graspga/planner/grasp_quality.hpp"
 
+#include "graspga/planner/potential_quality.hpp"
+
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
@@ -45,17 +47,8 @@ double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eige
   if (m == 0) return -1.0;
   const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> W(flat.data(), 6, m);
   auto support = [&](const Vector6d& u) { return (u.transpose() * W).maxCoeff(); };
-  // Starts: the 12 axis directions and the 60 of two axes with equal weight.
   std::vector<std::pair<double, Vector6d>> starts;
-  for (int a = 0; a < 6; ++a)
-    for (int b = a; b < 6; ++b)
-      for (int s = 0; s < (a == b ? 2 : 4); ++s) {
-        Vector6d u = Vector6d::Zero();
-        u[a] = (s & 1) ? -1.0 : 1.0;
-        if (b != a) u[b] = (s & 2) ? -1.0 : 1.0;
-        u.normalize();
-        starts.emplace_back(support(u), u);
-      }
+  for (const Vector6d& u : wrench_directions()) starts.emplace_back(support(u), u);
   std::sort(starts.begin(), starts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
   double best = starts.front().first;
   if (best <= stop_at) return best;

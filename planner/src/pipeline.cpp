@@ -1,8 +1,8 @@
 #include "graspga/planner/pipeline.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
+#include <limits>
 #include <random>
 #include <thread>
 #include <tuple>
@@ -56,13 +56,15 @@ void build_wrench_hull(const Evaluator& ev, const PlanRequest& req, PlannedGrasp
   g.wrench_hull = true;
 }
 
-/// The executed grasp's score: FCL on the closed hand, and its wrench space. The hull is
-/// built only for a closed hand that is collision-free and whose bound leaves force closure
-/// possible: the others do not hold whatever their epsilon, which is all that the ranking and
-/// the refinement need (the grasps reported get their hull at the end).
-void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const PlanRequest& req, PlannedGrasp& g) {
+/// The executed grasp's score, given its closure bound: FCL on the closed hand, and its
+/// wrench space. The hull is built only for a closed hand that is collision-free and whose
+/// bound leaves force closure possible: the others do not hold whatever their epsilon, which
+/// is all that the ranking and the refinement need (the grasps reported get their hull at
+/// the end).
+void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const PlanRequest& req, double bound,
+                 PlannedGrasp& g) {
   g.closed_collision_free = !fcl.check(g.closed.state).any();
-  g.closure_bound = closure_bound(ev, req, g.closed);
+  g.closure_bound = bound;
   if (g.closed_collision_free && g.closure_bound > 0) {
     build_wrench_hull(ev, req, g);
   } else {
@@ -80,10 +82,9 @@ std::tuple<bool, bool, double> ranking_key(const PlannedGrasp& g) {
 }
 
 /// How close an executed grasp is to holding, for the refinement's hill climb: the ranking
-/// key, except that grasps that do not hold are told apart by their closure bound (the
-/// potential epsilon of their contacts: negative when some direction of 72 has every wrench
-/// behind it) where the ranking has 0, and -10 for a closed hand that collides. For grasps
-/// that hold the two agree.
+/// key, except that grasps that do not hold are told apart by their closure bound (negative
+/// when a direction was found with every wrench behind it) where the ranking has 0, and -10
+/// for a closed hand that collides. For grasps that hold the two agree.
 std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
   if (!g.closed_collision_free) return {false, g.start.clear, -10.0};
   return {g.holds(), g.start.clear, g.holds() ? g.quality.epsilon : g.closure_bound};
@@ -109,15 +110,18 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
       Pregrasp p;
       if (make_pregrasp(ev, fcl, ws, genes, req.max_q_mm, p) != PregraspCheck::kOk) continue;
       PlannedGrasp g = execute_pregrasp(ev, req, std::move(p));
-      // While the best holds, a grasp can only win with a start as clear and a larger
-      // epsilon; its closure bound is an upper bound of that, so it is not scored when the
-      // bound cannot win. The result is the same.
+      // While the best holds, only a grasp that holds can win: with a clearer start (epsilon
+      // above 0), or with as clear a one and a larger epsilon. The closure bound is an upper
+      // bound of epsilon, so a grasp whose bound cannot pass that is not scored (its search
+      // stops there). The result is the same.
+      double must_beat = -std::numeric_limits<double>::infinity();
       if (std::get<0>(best_key)) {
         if (std::get<1>(best_key) && !g.start.clear) continue;
-        if (g.start.clear == std::get<1>(best_key) && closure_bound(ev, req, g.closed, std::get<2>(best_key)) <= std::get<2>(best_key))
-          continue;
+        must_beat = g.start.clear == std::get<1>(best_key) ? std::get<2>(best_key) : 0.0;
       }
-      score_grasp(ev, fcl, req, g);
+      const double bound = closure_bound(ev, req, g.closed, must_beat);
+      if (bound <= must_beat) continue;
+      score_grasp(ev, fcl, req, bound, g);
       const auto key = closeness(g);
       if (key > best_key) {
         g.refined_steps = best.refined_steps + 1;
@@ -195,8 +199,8 @@ PlanOutcome plan_grasps(const Evaluator& ev, const PlanRequest& req) {
   out.selection = select_pregrasps(ev, candidates, examine, req.max_q_mm, runs == 1);
   const CollisionChecker fcl(ev.hand(), ev.object().mesh_O);
   for (auto& p : out.selection.pregrasps) {
-    out.grasps.push_back(execute_pregrasp(ev, req, std::move(p)));
-    score_grasp(ev, fcl, req, out.grasps.back());
+    PlannedGrasp& g = out.grasps.emplace_back(execute_pregrasp(ev, req, std::move(p)));
+    score_grasp(ev, fcl, req, closure_bound(ev, req, g.closed), g);
   }
   out.selection.pregrasps.clear();  // moved into grasps
   if (req.rank_by_epsilon) {

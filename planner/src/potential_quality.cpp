@@ -6,27 +6,27 @@
 
 namespace graspga {
 
-PotentialWrenchSpace::PotentialWrenchSpace(double friction) : friction_(friction) {
-  auto add = [&](const Eigen::Matrix<double, 6, 1>& u) {
-    const Eigen::Matrix<double, 6, 1> n = u.normalized();
-    uf_.push_back(n.head<3>());
-    ut_.push_back(n.tail<3>());
-  };
-  for (int a = 0; a < 6; ++a)
-    for (double s : {1.0, -1.0}) {
-      Eigen::Matrix<double, 6, 1> u = Eigen::Matrix<double, 6, 1>::Zero();
-      u[a] = s;
-      add(u);
-    }
-  for (int a = 0; a < 6; ++a)
-    for (int b = a + 1; b < 6; ++b)
-      for (double sa : {1.0, -1.0})
-        for (double sb : {1.0, -1.0}) {
+const std::vector<Eigen::Matrix<double, 6, 1>>& wrench_directions() {
+  static const std::vector<Eigen::Matrix<double, 6, 1>> dirs = [] {
+    std::vector<Eigen::Matrix<double, 6, 1>> out;
+    for (int a = 0; a < 6; ++a)
+      for (int b = a; b < 6; ++b)
+        for (int s = 0; s < (a == b ? 2 : 4); ++s) {
           Eigen::Matrix<double, 6, 1> u = Eigen::Matrix<double, 6, 1>::Zero();
-          u[a] = sa;
-          u[b] = sb;
-          add(u);
+          u[a] = (s & 1) ? -1.0 : 1.0;
+          if (b != a) u[b] = (s & 2) ? -1.0 : 1.0;
+          out.push_back(u.normalized());
         }
+    return out;
+  }();
+  return dirs;
+}
+
+PotentialWrenchSpace::PotentialWrenchSpace(double friction) : friction_(friction) {
+  for (const auto& u : wrench_directions()) {
+    uf_.push_back(u.head<3>());
+    ut_.push_back(u.tail<3>());
+  }
 }
 
 double PotentialWrenchSpace::epsilon(const PotentialContact* c, int count) const {

@@ -165,12 +165,13 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   double shift = 0;
   Eigen::Vector3f a;
   const Eigen::Vector3f side = n.cross(view);
-  Eigen::Vector2f round_centre;
-  if (prm.mirror_round_fit && fit_round_axis(m.points_C, n_obs, c, n, view, side, 0.01f, round_centre) &&
-      violating_share(c + view * round_centre.x() + side * round_centre.y()) <= prm.mirror_max_violation) {
+  Eigen::Vector2f round_centre = Eigen::Vector2f::Zero();
+  const bool round = prm.mirror_round_fit && fit_round_axis(m.points_C, n_obs, c, n, view, side, 0.01f, round_centre);
+  const Eigen::Vector3f round_axis = c + view * round_centre.x() + side * round_centre.y();
+  if (round && violating_share(round_axis) <= prm.mirror_max_violation) {
     // A round object: its axis is where its visible arcs are centred (kept when the mirrored
     // points are no more in front of the observed surface than the search would allow).
-    a = c + view * round_centre.x() + side * round_centre.y();
+    a = round_axis;
     shift = round_centre.x();
   } else {
     double strict_shift = -1;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <tuple>
 
 #include "graspga/planner/grasp_quality.hpp"
 #include "graspga/planner/kinematics.hpp"
@@ -370,8 +371,9 @@ TEST(Execution, StandoffIsClearAndTheApproachComesBackToTheObject) {
   EXPECT_TRUE(wrench_quality(g.contacts, Eigen::Vector3d(0, 0, 0.05), 0.07, p).force_closure);
 }
 
-TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
-  const GripperAndBox scene;
+/// A small plan of the gripper and box scene, every grasp reported, neither refined nor
+/// escalated.
+PlanRequest small_unrefined_plan() {
   PlanRequest req;
   req.stop.max_evaluations = 4000;
   req.restarts = 1;
@@ -380,6 +382,17 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
   req.seed = 3;
   req.refine_candidates = 0;
   req.escalate_below = 0;
+  return req;
+}
+
+/// The ranking key of the planner (holds, clear start, epsilon).
+std::tuple<bool, bool, double> holding_key(const PlannedGrasp& g) {
+  return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
+}
+
+TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
+  const GripperAndBox scene;
+  PlanRequest req = small_unrefined_plan();
   const PlanOutcome plain = plan_grasps(scene.ev, req);
   req.refine_candidates = 4;
   req.refine_steps = 15;
@@ -388,11 +401,8 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
   const PlanOutcome refined2 = plan_grasps(scene.ev, req);
   ASSERT_FALSE(plain.grasps.empty());
   ASSERT_EQ(refined.grasps.size(), plain.grasps.size());
-  auto key = [](const PlannedGrasp& g) {
-    return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
-  };
   // The same search; the climbs only accept grasps that come closer to holding.
-  EXPECT_GE(key(refined.grasps[0]), key(plain.grasps[0]));
+  EXPECT_GE(holding_key(refined.grasps[0]), holding_key(plain.grasps[0]));
   int accepted = 0;
   for (const auto& g : refined.grasps) accepted += g.refined_steps;
   EXPECT_GT(accepted, 0);
@@ -404,15 +414,9 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
 
 TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
   const GripperAndBox scene;
-  PlanRequest req;
-  req.stop.max_evaluations = 4000;
-  req.restarts = 1;
-  req.epsilon_candidates = 10;
-  req.top = 10;
-  req.seed = 3;
+  PlanRequest req = small_unrefined_plan();
   req.refine_candidates = 2;
   req.refine_steps = 5;
-  req.escalate_below = 0;
   const PlanOutcome refined = plan_grasps(scene.ev, req);
   ASSERT_FALSE(refined.grasps.empty());
   EXPECT_FALSE(refined.escalated);
@@ -426,10 +430,7 @@ TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
   req.threads = 2;
   const PlanOutcome escalated2 = plan_grasps(scene.ev, req);
   EXPECT_TRUE(escalated.escalated);
-  auto key = [](const PlannedGrasp& g) {
-    return std::make_tuple(g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0);
-  };
-  EXPECT_GE(key(escalated.grasps[0]), key(refined.grasps[0]));
+  EXPECT_GE(holding_key(escalated.grasps[0]), holding_key(refined.grasps[0]));
   int accepted = 0, before = 0;
   for (const auto& g : escalated.grasps) accepted += g.refined_steps;
   for (const auto& g : refined.grasps) before += g.refined_steps;

@@ -44,11 +44,11 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
 
 /// An upper bound of wrench_quality(...).epsilon that needs no hull: the smallest support
 /// function value h(u) = max_i w_i . u found over unit 6D directions u by a local search
-/// (a fixed set of 72 starts, then projected gradient descent on a smoothed maximum from the
-/// best few). Every unit u gives h(u) >= epsilon, so the bound is valid however the search
-/// ends; a value <= 0 proves that the grasp is not in force closure. The search stops as soon
-/// as it finds a value <= stop_at. Tens of microseconds, against milliseconds for the hull;
-/// meant to skip hulls that cannot matter.
+/// (the 72 wrench_directions() as starts, then projected gradient descent on a smoothed
+/// maximum from the best three). Every unit u gives h(u) >= epsilon, so the bound is valid
+/// however the search ends; a value <= 0 proves that the grasp is not in force closure. The
+/// search stops as soon as it finds a value <= stop_at. 0.1-0.4 ms, against 5-60 ms for the
+/// hull; meant to skip hulls that cannot matter.
 double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
                            double radius_m, const WrenchQualityParams& params = {},
                            double stop_at = -std::numeric_limits<double>::infinity());

@@ -23,6 +23,11 @@
 
 namespace graspga {
 
+/// The 72 unit 6D directions (force, torque) both wrench-space bounds start from: the 12
+/// axes and the 60 diagonals e_a +- e_b, normalised (PotentialWrenchSpace, and
+/// epsilon_upper_bound in grasp_quality.hpp).
+const std::vector<Eigen::Matrix<double, 6, 1>>& wrench_directions();
+
 struct PotentialContact {
   Eigen::Vector3d r = Eigen::Vector3d::Zero();  ///< (o_i - c) / R, dimensionless
   Eigen::Vector3d f = Eigen::Vector3d::UnitZ(); ///< unit push direction (into the object)
