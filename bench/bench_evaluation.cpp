@@ -13,6 +13,7 @@
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/planner/evaluator.hpp"
 #include "graspga/planner/grasp_quality.hpp"
+#include "graspga/planner/kinematics.hpp"
 #include "graspga/scenegen/scenegen.hpp"
 
 namespace {
@@ -134,6 +135,33 @@ void epsilon_upper_bound(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(graspga::epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 0.05));
 }
 
+/// Executing a grasp (the refinement's and the escalation's unit of work): the Barrett's
+/// guarded approach from a clear standoff (20 mm back), then closing, on the pipeline's
+/// glass. The pregrasps are the first 256 of the `near` candidates whose standoff is clear.
+void execute_grasp(benchmark::State& state) {
+  Problem& p = problem("barrett", 1500, true);
+  static const std::vector<Standoff> starts = [&p] {
+    std::vector<Standoff> out;
+    Eigen::VectorXd dofs;
+    const auto amplitudes = static_cast<Eigen::Index>(p.hand.eigengrasp_count());
+    for (std::size_t k = 0; k < p.genes.size() && out.size() < 256; ++k) {
+      const double* g = p.genes[k].data();
+      eigengrasps_to_dofs(p.hand, Eigen::Map<const Eigen::VectorXd>(g + 6, amplitudes), dofs);
+      const Standoff s = make_standoff(*p.ev, p.space.base_pose(p.hand, g), dofs, 0.02, 0.003);
+      if (s.clear) out.push_back(s);
+    }
+    return out;
+  }();
+  std::size_t k = 0, touched = 0;
+  for (auto _ : state) {
+    const Standoff& s = starts[k++ % starts.size()];
+    const ClosedGrasp g = graspga::execute_grasp(*p.ev, s.X_OB, s.dofs, s.approach_O, 0.15);
+    touched += !g.contacts.empty();
+    benchmark::DoNotOptimize(g.steps);
+  }
+  state.counters["with_contacts"] = static_cast<double>(touched) / static_cast<double>(state.iterations());
+}
+
 void build_grids(benchmark::State& state) {
   const TriangleMesh& glass = pipeline_glass();
   const auto pts = sample_surface(glass, static_cast<std::size_t>(state.range(0)), 3);
@@ -152,6 +180,7 @@ BENCHMARK_CAPTURE(evaluate, human_near, std::string("human"), true)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, human_uniform, std::string("human"), false)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, parallel_near, std::string("parallel"), true)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, parallel_uniform, std::string("parallel"), false)->Arg(5000);
+BENCHMARK(execute_grasp)->Unit(benchmark::kMicrosecond);
 BENCHMARK(build_grids)->Arg(5000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -144,23 +144,82 @@ std::vector<std::vector<int>> links_below_joint(const HandModel& hand) {
   return out;
 }
 
-bool link_touches(const Evaluator& ev, const HandState& st, int l) {
-  const Link& link = ev.hand().links[static_cast<std::size_t>(l)];
-  const Eigen::Isometry3f X = st.X_OL[static_cast<std::size_t>(l)].cast<float>();
-  const auto& sdf = ev.object().sdf;
-  for (const auto& s : link.shapes) {  // the table: exact lowest point
-    const double z = shape_lowest_z(s, st.X_OL[static_cast<std::size_t>(l)] * s.X_LS);
-    if (z < std::min(ev.params().collision_clearance_m, kTouchM)) return true;
+/// The touch test of the guarded approach and the closing, with conservative advancement:
+/// it gives the answer of measuring every sample every time, and skips the measurements
+/// whose answer is already known.
+/// A point that moves by at most s changes its grid distance by at most slope * s
+/// (SignedDistanceGrid::slope_bound). Per link, `travel` adds up a bound of how far its points
+/// have moved along the accepted states; a distance measured when the travel was a is still
+/// at least the value less slope * (travel - a) now. So a sample measured well beyond the
+/// touch distance, or a link whose bounding sphere was measured far, is not measured again
+/// until that slack is used up.
+class TouchTest {
+ public:
+  explicit TouchTest(const Evaluator& ev)
+      : ev_(ev),
+        slope_(ev.object().sdf.slope_bound()),
+        clear_(static_cast<float>(std::min(ev.params().collision_clearance_m, kTouchM))),
+        first_(ev.hand().links.size() + 1, 0),
+        travel_(ev.hand().links.size(), 0.0),
+        far_(ev.hand().links.size(), kUnknown) {
+    const auto& links = ev.hand().links;
+    for (std::size_t l = 0; l < links.size(); ++l) first_[l + 1] = first_[l] + links[l].samples_L.size();
+    samples_.assign(first_.back(), kUnknown);
   }
-  if (sdf.distance(X * link.bound_center_L) > link.bound_radius + sdf.spec().cell_m) return false;
-  // Touch: within 1 mm (or the evaluator's clearance if smaller), so that the closed hand
-  // stays collision-free for FCL too (the samples are 8 mm apart), whatever clearance the
-  // search kept.
-  const float clear = static_cast<float>(std::min(ev.params().collision_clearance_m, kTouchM));
-  for (const auto& p : link.samples_L)
-    if (sdf.distance(X * p) < clear) return true;
-  return false;
-}
+
+  /// Whether link l touches the object or the table (within 1 mm, or the evaluator's
+  /// clearance if smaller, so that the closed hand stays collision-free for FCL too: the
+  /// samples are 8 mm apart), in state st, which is `moved` (a bound) from the link's last
+  /// accepted state. Nothing is remembered of a state that is not accepted (see reject).
+  bool touches(const HandState& st, int l, double moved) {
+    const auto li = static_cast<std::size_t>(l);
+    const Link& link = ev_.hand().links[li];
+    for (const auto& s : link.shapes) {  // the table: exact lowest point
+      const double z = shape_lowest_z(s, st.X_OL[li] * s.X_LS);
+      if (z < std::min(ev_.params().collision_clearance_m, kTouchM)) return true;
+    }
+    const double now = travel_[li] + moved;
+    const auto& sdf = ev_.object().sdf;
+    const float far = link.bound_radius + sdf.spec().cell_m;
+    if (still_beyond(far_[li], now, far)) return false;
+    const Eigen::Isometry3f X = st.X_OL[li].cast<float>();
+    const float centre = sdf.distance(X * link.bound_center_L);
+    far_[li] = {centre, now};
+    if (centre > far) return false;  // the samples lie inside the sphere
+    for (std::size_t i = 0; i < link.samples_L.size(); ++i) {
+      Measured& m = samples_[first_[li] + i];
+      if (still_beyond(m, now, clear_)) continue;
+      m = {sdf.distance(X * link.samples_L[i]), now};
+      if (m.distance < clear_) return true;
+    }
+    return false;
+  }
+  /// The state tried was accepted: the link has moved.
+  void accept(int l, double moved) { travel_[static_cast<std::size_t>(l)] += moved; }
+  /// The state tried was not accepted: forget what was measured in it.
+  void reject(int l) {
+    const auto li = static_cast<std::size_t>(l);
+    far_[li] = kUnknown;
+    std::fill(samples_.begin() + static_cast<std::ptrdiff_t>(first_[li]),
+              samples_.begin() + static_cast<std::ptrdiff_t>(first_[li + 1]), kUnknown);
+  }
+
+ private:
+  struct Measured {
+    float distance;
+    double travel;  ///< the link's travel when measured
+  };
+  static constexpr Measured kUnknown{-std::numeric_limits<float>::infinity(), 0.0};
+  bool still_beyond(const Measured& m, double now, float threshold) const {
+    constexpr float kRounding = 2e-6f;  // float positions against double kinematics
+    return m.distance - slope_ * static_cast<float>(now - m.travel) > threshold + kRounding;
+  }
+  const Evaluator& ev_;
+  float slope_, clear_;
+  std::vector<std::size_t> first_;  ///< per link, its first sample in samples_
+  std::vector<double> travel_;
+  std::vector<Measured> far_, samples_;
+};
 
 }  // namespace
 
@@ -186,6 +245,9 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   forward_kinematics_joints(hand, X_OB, joints, g.state);
   std::vector<int> touching;
   Eigen::VectorXd before = joints;
+  TouchTest touch(ev);
+  std::vector<double> moved(hand.links.size(), 0.0);  // per link, how far the step tried can move it
+  std::vector<int> moved_links;
   for (int step = 0; step < 2000; ++step) {
     bool any = false;
     for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
@@ -200,20 +262,39 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
         continue;
       }
       before = joints;
+      // How far the links below the joints moved can go: a joint turned by dq moves a point
+      // at most dq times its distance to the joint's origin (a slide by dq moves it dq);
+      // joint by joint, parents first, in the state before the step (still in g.state).
+      for (int l : moved_links) moved[static_cast<std::size_t>(l)] = 0;
+      moved_links.clear();
       for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
         if (!moving[d][c]) continue;
         const DofCoupling& k = dof.couplings[c];
         const Joint& j = hand.joints[static_cast<std::size_t>(k.joint)];
         joints[k.joint] = std::min(std::max(k.ratio * next + k.offset, j.lower), j.upper);
+        const double dq = std::abs(joints[k.joint] - before[k.joint]);
+        const Eigen::Vector3d origin = (g.state.X_OL[static_cast<std::size_t>(j.parent_link)] * j.X_PJ).translation();
+        for (int l : below[static_cast<std::size_t>(k.joint)]) {
+          const auto li = static_cast<std::size_t>(l);
+          const Link& link = hand.links[li];
+          const double lever = j.type == JointType::kPrismatic
+                                   ? 1.0
+                                   : (g.state.X_OL[li] * link.bound_center_L.cast<double>() - origin).norm() + link.bound_radius;
+          if (std::find(moved_links.begin(), moved_links.end(), l) == moved_links.end()) moved_links.push_back(l);
+          moved[li] += dq * lever;
+        }
       }
       forward_kinematics_joints(hand, X_OB, joints, g.state);
       touching.clear();
       for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
         if (!moving[d][c]) continue;
         for (int l : below[static_cast<std::size_t>(dof.couplings[c].joint)])
-          if (std::find(touching.begin(), touching.end(), l) == touching.end() && link_touches(ev, g.state, l)) touching.push_back(l);
+          if (std::find(touching.begin(), touching.end(), l) == touching.end() &&
+              touch.touches(g.state, l, moved[static_cast<std::size_t>(l)]))
+            touching.push_back(l);
       }
       if (!touching.empty()) {  // stop just before the touch
+        for (int l : moved_links) touch.reject(l);
         joints = before;
         forward_kinematics_joints(hand, X_OB, joints, g.state);
         bool still = false;
@@ -232,6 +313,7 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
           active[d] = false;
         continue;
       }
+      for (int l : moved_links) touch.accept(l, moved[static_cast<std::size_t>(l)]);
       g.dofs[static_cast<Eigen::Index>(d)] = next;
       any = true;
     }
@@ -333,13 +415,15 @@ ClosedGrasp execute_grasp(const Evaluator& ev, const Eigen::Isometry3d& X_OB, co
   Eigen::Isometry3d X = X_OB;
   double travelled = 0;
   const double step = 0.001;
+  TouchTest test(ev);  // every point of the hand moves `step` per step
   while (travelled + step <= max_approach_m + 1e-12) {
     Eigen::Isometry3d next = X;
     next.translation() += step * a;
     forward_kinematics(hand, next, dofs, st);
     bool touch = false;
-    for (std::size_t l = 0; l < hand.links.size() && !touch; ++l) touch = link_touches(ev, st, static_cast<int>(l));
+    for (std::size_t l = 0; l < hand.links.size() && !touch; ++l) touch = test.touches(st, static_cast<int>(l), step);
     if (touch) break;
+    for (std::size_t l = 0; l < hand.links.size(); ++l) test.accept(static_cast<int>(l), step);
     X = next;
     travelled += step;
   }

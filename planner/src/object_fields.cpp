@@ -256,6 +256,29 @@ SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, f
           if (pz > hits[k] && pz < hits[k + 1]) sdf_[spec_.linear({x, y, z})] *= -1.f;
         }
     }
+  update_slope_bound();
+}
+
+void SignedDistanceGrid::update_slope_bound() {
+  // In a cell, d/dx of the trilinear interpolant is a bilinear blend of the cell's four
+  // x-edge differences (over h), so it is at most the largest of them; the same for y and z.
+  const Eigen::Vector3i& n = spec_.dims;
+  float worst2 = 0;
+  for (int z = 0; z + 1 < n.z(); ++z)
+    for (int y = 0; y + 1 < n.y(); ++y)
+      for (int x = 0; x + 1 < n.x(); ++x) {
+        float m[3] = {0, 0, 0};
+        for (int b = 0; b < 2; ++b)
+          for (int a = 0; a < 2; ++a) {
+            m[0] = std::max(m[0], std::abs(sdf_[spec_.linear({x + 1, y + a, z + b})] - sdf_[spec_.linear({x, y + a, z + b})]));
+            m[1] = std::max(m[1], std::abs(sdf_[spec_.linear({x + a, y + 1, z + b})] - sdf_[spec_.linear({x + a, y, z + b})]));
+            m[2] = std::max(m[2], std::abs(sdf_[spec_.linear({x + a, y + b, z + 1})] - sdf_[spec_.linear({x + a, y + b, z})]));
+          }
+        worst2 = std::max(worst2, m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+      }
+  // Outside the grid distance() adds the (1-Lipschitz) distance to the box to the value at
+  // the clamped point; a little extra for float rounding.
+  slope_bound_ = 1.001f * (1.0f + std::sqrt(worst2) / spec_.cell_m);
 }
 
 Eigen::Vector3f SignedDistanceGrid::normal(const Eigen::Vector3f& p, float step_m) const {

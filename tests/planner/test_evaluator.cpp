@@ -108,6 +108,30 @@ TEST(Collision, SignedDistanceGridOfABox) {
   EXPECT_GT(sdf.distance({0.5f, 0.5f, 0.5f}), 0.3f);
 }
 
+TEST(Collision, SignedDistanceGridSlopeBoundHolds) {
+  // What the closing's conservative advancement relies on: a point that moves by s changes
+  // its grid distance by at most slope_bound() * s, anywhere: inside the grid, across the
+  // surface and outside the grid. Checked on a box and on the saucer's thin rim.
+  for (const auto& mesh : {scenegen::make_box(0.1f, 0.1f, 0.1f), scenegen::make_sample_object("saucer")}) {
+    const SignedDistanceGrid sdf(mesh, 0.03f, 0.003f);
+    const float slope = sdf.slope_bound();
+    EXPECT_GE(slope, 1.0f);
+    EXPECT_LT(slope, 8.0f);  // a bound that is useful, not just safe
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.15f, 0.2f), step(-0.01f, 0.01f);
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Eigen::Vector3f p(u(rng), u(rng), u(rng) * 0.5f + 0.05f);
+      const Eigen::Vector3f q = p + Eigen::Vector3f(step(rng), step(rng), step(rng));
+      const float moved = (p - q).norm();
+      if (moved < 1e-5f) continue;
+      worst = std::max(worst, double(std::abs(sdf.distance(p) - sdf.distance(q)) / moved));
+    }
+    RecordProperty("worst_slope_seen", std::to_string(worst));
+    EXPECT_LE(worst, slope);
+  }
+}
+
 struct BarrettScene {
   HandModel hand = load_hand(bundled("barrett"));
   TriangleMesh box = scenegen::make_box(0.06f, 0.06f, 0.06f);  // a 6 cm cube on the table

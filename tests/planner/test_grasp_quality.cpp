@@ -211,6 +211,64 @@ TEST(AutoGrasp, BarrettBreakAwayWrapsTheDistalLinksOnceTheProximalLinksAreBlocke
   for (std::size_t l = 0; l < hand.links.size(); ++l) EXPECT_TRUE(st.X_OL[l].isApprox(g.state.X_OL[l]));
 }
 
+/// The touch rule of the guarded approach and the closing, link by link and sample by
+/// sample (what the planner's conservative advancement must agree with).
+bool touches_by_every_sample(const Evaluator& ev, const HandState& st) {
+  const double table = std::min(ev.params().collision_clearance_m, 0.001);
+  const auto& sdf = ev.object().sdf;
+  for (std::size_t l = 0; l < ev.hand().links.size(); ++l) {
+    const Link& link = ev.hand().links[l];
+    for (const auto& s : link.shapes)
+      if (shape_lowest_z(s, st.X_OL[l] * s.X_LS) < table) return true;
+    const Eigen::Isometry3f X = st.X_OL[l].cast<float>();
+    if (sdf.distance(X * link.bound_center_L) > link.bound_radius + sdf.spec().cell_m) continue;
+    for (const auto& p : link.samples_L)
+      if (sdf.distance(X * p) < static_cast<float>(table)) return true;
+  }
+  return false;
+}
+
+TEST(AutoGrasp, ApproachAndClosingNeverEndInATouchOnAThinRim) {
+  // The Barrett executed from random clear starts around the saucer (a 2 mm rim): where the
+  // approach stops and where the fingers close, no link may touch by the full sample test,
+  // or the skipped tests of the conservative advancement missed a touch.
+  const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/barrett.yaml");
+  const TriangleMesh saucer = scenegen::make_sample_object("saucer");
+  const ObjectGeometry obj = make_object_geometry(sample_surface(saucer, 4000, 1), saucer);
+  QualityParams qp;
+  qp.collision_clearance_m = 0.003;
+  const Evaluator ev(hand, obj, SearchSpace::paper(hand), qp);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int executed = 0, closed_on_it = 0;
+  for (int i = 0; i < 600; ++i) {
+    // Aimed at a point of the rim from 12 cm away, from above or the side.
+    const double phi = M_PI * u(rng);
+    const Eigen::Vector3d rim(0.07 * std::cos(phi), 0.07 * std::sin(phi), 0.018);
+    const Eigen::Vector3d inwards(-std::cos(phi), -std::sin(phi), 0);
+    const Eigen::Vector3d dir = (inwards * (1 + u(rng)) + Eigen::Vector3d(0.5 * u(rng), 0.5 * u(rng), -1 - u(rng))).normalized();
+    const Eigen::Isometry3d X_OA(Eigen::Translation3d(rim - 0.12 * dir) *
+                                 Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir) *
+                                 Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ()));
+    Eigen::VectorXd dofs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(hand.dofs.size()));
+    for (std::size_t d = 0; d < hand.dofs.size(); ++d)
+      dofs[static_cast<Eigen::Index>(d)] = hand.dofs[d].lower + 0.3 * (u(rng) + 1) / 2 * (hand.dofs[d].upper - hand.dofs[d].lower);
+    const Standoff s = make_standoff(ev, X_OA * hand.X_BA.inverse(), dofs, 0.02, 0.003);
+    if (!s.clear) continue;
+    const ClosedGrasp g = execute_grasp(ev, s.X_OB, s.dofs, s.approach_O, 0.15);
+    ++executed;
+    closed_on_it += !g.contacts.empty();
+    HandState approached = make_state(hand);
+    forward_kinematics(hand, g.X_OB, s.dofs, approached);
+    EXPECT_FALSE(touches_by_every_sample(ev, approached)) << "start " << i << ": the approach ended in a touch";
+    EXPECT_FALSE(touches_by_every_sample(ev, g.state)) << "start " << i << ": the closing ended in a touch";
+  }
+  RecordProperty("executed", executed);
+  RecordProperty("with_contacts", closed_on_it);
+  EXPECT_GT(executed, 200);
+  EXPECT_GT(closed_on_it, 30);
+}
+
 TEST(AutoGrasp, CompliantGripperFingersEachStopAtTheirOwnContact) {
   const GripperAndBox scene(Eigen::Vector3f(0, 0.01f, 0));  // the box 10 mm off the gripper's centre
   const HandModel& hand = scene.hand;

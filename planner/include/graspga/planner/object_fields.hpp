@@ -70,6 +70,12 @@ class SignedDistanceGrid {
   /// cell when 0); +z where they vanish.
   Eigen::Vector3f normal(const Eigen::Vector3f& p, float step_m = 0) const;
   const GridSpec& spec() const { return spec_; }
+  /// A Lipschitz constant of distance(): |distance(p) - distance(q)| <= slope_bound() |p - q|
+  /// for any p, q. Inside the grid the interpolant's gradient is bounded cell by cell from its
+  /// corner samples (for an exact distance field that gives at most sqrt 3); outside, the
+  /// distance to the box adds 1. What conservative advancement needs: a point that moves by
+  /// at most s changes its distance by at most slope_bound() * s.
+  float slope_bound() const { return slope_bound_; }
   /// Subtracts offset_m(cell centre) from every sample (set-up only): a positive offset
   /// grows the obstacle there.
   template <class F>
@@ -80,11 +86,14 @@ class SignedDistanceGrid {
           const Eigen::Vector3i c(x, y, z);
           sdf_[spec_.linear(c)] -= offset_m(spec_.centre(c));
         }
+    update_slope_bound();
   }
 
  private:
+  void update_slope_bound();
   GridSpec spec_;
   std::vector<float> sdf_;
+  float slope_bound_ = 0;
 };
 
 }  // namespace graspga
