@@ -247,6 +247,13 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   Eigen::VectorXd before = joints;
   TouchTest touch(ev);
   std::vector<double> moved(hand.links.size(), 0.0);  // per link, how far the step tried can move it
+  // A DOF's step moves only its joints' subtree: the rest of the hand keeps its poses.
+  std::vector<KinematicSubtree> subtree(hand.dofs.size());
+  for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
+    std::vector<int> js;
+    for (const auto& k : hand.dofs[d].couplings) js.push_back(k.joint);
+    subtree[d] = kinematic_subtree(hand, js);
+  }
   std::vector<int> moved_links;
   for (int step = 0; step < 2000; ++step) {
     bool any = false;
@@ -284,7 +291,7 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
           moved[li] += dq * lever;
         }
       }
-      forward_kinematics_joints(hand, X_OB, joints, g.state);
+      forward_kinematics_subtree(hand, subtree[d], joints, g.state);
       touching.clear();
       for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
         if (!moving[d][c]) continue;
@@ -296,7 +303,7 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
       if (!touching.empty()) {  // stop just before the touch
         for (int l : moved_links) touch.reject(l);
         joints = before;
-        forward_kinematics_joints(hand, X_OB, joints, g.state);
+        forward_kinematics_subtree(hand, subtree[d], joints, g.state);
         bool still = false;
         for (std::size_t c = 0; c < dof.couplings.size(); ++c) {
           if (!moving[d][c]) continue;

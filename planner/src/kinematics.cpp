@@ -67,26 +67,60 @@ void forward_kinematics(const HandModel& hand, const Eigen::Isometry3d& X_OB, co
   forward_kinematics_joints(hand, X_OB, s.joints, s);
 }
 
+namespace {
+
+void pose_joint_child(const HandModel& hand, std::size_t k, HandState& s) {
+  const Joint& j = hand.joints[k];
+  Eigen::Isometry3d X = s.X_OL[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
+  const double q = s.joints[static_cast<Eigen::Index>(k)];
+  if (j.type == JointType::kRevolute)
+    X.rotate(Eigen::AngleAxisd(q, j.axis));
+  else if (j.type == JointType::kPrismatic)
+    X.translate(q * j.axis);
+  s.X_OL[static_cast<std::size_t>(j.child_link)] = X;
+}
+
+void pose_contact(const HandModel& hand, std::size_t c, HandState& s) {
+  const VirtualContact& vc = hand.contacts[c];
+  const Eigen::Isometry3d& X = s.X_OL[static_cast<std::size_t>(vc.link)];
+  s.contact_p_O[c] = X * vc.p_L;
+  s.contact_n_O[c] = X.linear() * vc.n_L;
+}
+
+}  // namespace
+
 void forward_kinematics_joints(const HandModel& hand, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& joints,
                                HandState& s) {
   if (&joints != &s.joints) s.joints = joints;
   s.X_OL[0] = X_OB;
+  for (std::size_t k = 0; k < hand.joints.size(); ++k) pose_joint_child(hand, k, s);
+  for (std::size_t c = 0; c < hand.contacts.size(); ++c) pose_contact(hand, c, s);
+}
+
+KinematicSubtree kinematic_subtree(const HandModel& hand, const std::vector<int>& changed_joints) {
+  // Joints are stored parents first, so one pass marks every joint below a changed one.
+  std::vector<bool> moved_link(hand.links.size(), false), in(hand.joints.size(), false);
+  for (int k : changed_joints) in[static_cast<std::size_t>(k)] = true;
+  KinematicSubtree out;
   for (std::size_t k = 0; k < hand.joints.size(); ++k) {
     const Joint& j = hand.joints[k];
-    Eigen::Isometry3d X = s.X_OL[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
-    const double q = s.joints[static_cast<Eigen::Index>(k)];
-    if (j.type == JointType::kRevolute)
-      X.rotate(Eigen::AngleAxisd(q, j.axis));
-    else if (j.type == JointType::kPrismatic)
-      X.translate(q * j.axis);
-    s.X_OL[static_cast<std::size_t>(j.child_link)] = X;
+    if (in[k] || moved_link[static_cast<std::size_t>(j.parent_link)]) {
+      moved_link[static_cast<std::size_t>(j.child_link)] = true;
+      out.joints.push_back(static_cast<int>(k));
+    }
   }
-  for (std::size_t c = 0; c < hand.contacts.size(); ++c) {
-    const VirtualContact& vc = hand.contacts[c];
-    const Eigen::Isometry3d& X = s.X_OL[static_cast<std::size_t>(vc.link)];
-    s.contact_p_O[c] = X * vc.p_L;
-    s.contact_n_O[c] = X.linear() * vc.n_L;
+  for (std::size_t c = 0; c < hand.contacts.size(); ++c)
+    if (moved_link[static_cast<std::size_t>(hand.contacts[c].link)]) out.contacts.push_back(static_cast<int>(c));
+  return out;
+}
+
+void forward_kinematics_subtree(const HandModel& hand, const KinematicSubtree& subtree, const Eigen::VectorXd& joints,
+                                HandState& s) {
+  for (int k : subtree.joints) {
+    s.joints[k] = joints[k];
+    pose_joint_child(hand, static_cast<std::size_t>(k), s);
   }
+  for (int c : subtree.contacts) pose_contact(hand, static_cast<std::size_t>(c), s);
 }
 
 }  // namespace graspga

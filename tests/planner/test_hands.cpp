@@ -109,6 +109,39 @@ TEST(Kinematics, BarrettFingertipsMatchHandComputedPoses) {
   EXPECT_LT((s2.X_OL[h.link_index("f1_distal")] * Eigen::Vector3d(0, 0, 0.055) - X * f1_tip).norm(), 1e-6);
 }
 
+TEST(Kinematics, SubtreeUpdateEqualsTheFullPassToTheBit) {
+  // What the closing relies on: after changing one DOF's joints, recomputing only their
+  // subtree gives exactly the poses and contacts of a full pass.
+  for (const char* name : {"barrett", "human", "parallel"}) {
+    const HandModel h = load_hand(bundled(name));
+    const Eigen::Isometry3d X_OB = Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+    Eigen::VectorXd joints = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(h.joints.size()));
+    HandState partial = make_state(h), full = make_state(h);
+    forward_kinematics_joints(h, X_OB, joints, partial);
+    std::size_t moved = 0;
+    for (std::size_t d = 0; d < h.dofs.size(); ++d) {
+      std::vector<int> changed;
+      for (const auto& k : h.dofs[d].couplings) {
+        const Joint& j = h.joints[static_cast<std::size_t>(k.joint)];
+        joints[k.joint] = j.lower + (0.3 + 0.1 * static_cast<double>(d)) * (j.upper - j.lower);
+        changed.push_back(k.joint);
+      }
+      const KinematicSubtree sub = kinematic_subtree(h, changed);
+      moved += sub.joints.size();
+      forward_kinematics_subtree(h, sub, joints, partial);
+      forward_kinematics_joints(h, X_OB, joints, full);
+      for (std::size_t l = 0; l < h.links.size(); ++l)
+        EXPECT_TRUE(partial.X_OL[l].matrix() == full.X_OL[l].matrix()) << name << " dof " << d << " link " << l;
+      for (std::size_t c = 0; c < h.contacts.size(); ++c) {
+        EXPECT_TRUE(partial.contact_p_O[c] == full.contact_p_O[c]) << name << " contact " << c;
+        EXPECT_TRUE(partial.contact_n_O[c] == full.contact_n_O[c]) << name << " contact " << c;
+      }
+      EXPECT_TRUE(partial.joints == full.joints) << name;
+    }
+    if (h.dofs.size() > 1) EXPECT_LT(moved, h.dofs.size() * h.joints.size()) << name << ": a subtree is not the whole hand";
+  }
+}
+
 TEST(Kinematics, EigengraspRoundTripAndClamping) {
   for (const char* name : {"barrett", "human"}) {
     const HandModel h = load_hand(bundled(name));

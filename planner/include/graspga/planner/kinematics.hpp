@@ -49,4 +49,18 @@ void forward_kinematics(const HandModel& hand, const Eigen::Isometry3d& X_OB, co
 void forward_kinematics_joints(const HandModel& hand, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& joints,
                                HandState& state);
 
+/// What a change of some joints moves: those joints and every joint below them (parents
+/// first), and the virtual contacts on the links they carry.
+struct KinematicSubtree {
+  std::vector<int> joints;
+  std::vector<int> contacts;
+};
+KinematicSubtree kinematic_subtree(const HandModel& hand, const std::vector<int>& changed_joints);
+
+/// forward_kinematics_joints for a state in which only joints of `subtree` differ from
+/// `state.joints`: recomputes just their links and contacts (the rest of the hand, and the
+/// base pose, stay as they are). The same poses as the full pass, to the bit.
+void forward_kinematics_subtree(const HandModel& hand, const KinematicSubtree& subtree, const Eigen::VectorXd& joints,
+                                HandState& state);
+
 }  // namespace graspga
