@@ -347,12 +347,14 @@ int run_evaluate(const EvaluateOptions& o) {
   }
   std::ostringstream md;
   md << "| hand | objective:ranking | scenes | collision-free and in force closure on the truth | force closure | "
-        "collision-free | median epsilon | median Q (mm) | median time per plan (ms) |\n|---|---|---|---|---|---|---|---|---|\n";
+        "collision-free | median epsilon | median Q (mm) | median time per plan (ms) | slowest plan (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [key, t] : tally) {
     auto pct = [&](int n) { return std::to_string(static_cast<int>(std::lround(100.0 * n / std::max(1, t.scenes)))) + "%"; };
     md << "| " << key.first << " | " << key.second << " | " << t.scenes << " | " << pct(t.success) << " | " << pct(t.fc) << " | "
        << pct(t.free) << " | " << std::setprecision(3) << median(t.eps) << " | " << std::setprecision(1) << std::fixed
-       << median(t.q) << " | " << std::setprecision(0) << median(t.ms) << " |\n";
+       << median(t.q) << " | " << std::setprecision(0) << median(t.ms) << " | "
+       << (t.ms.empty() ? 0.0 : *std::max_element(t.ms.begin(), t.ms.end())) << " |\n";
     md.unsetf(std::ios::fixed);
   }
   // Per object: where the grasps hold and where they do not.
