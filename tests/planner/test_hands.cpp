@@ -138,7 +138,9 @@ TEST(Kinematics, SubtreeUpdateEqualsTheFullPassToTheBit) {
       }
       EXPECT_TRUE(partial.joints == full.joints) << name;
     }
-    if (h.dofs.size() > 1) EXPECT_LT(moved, h.dofs.size() * h.joints.size()) << name << ": a subtree is not the whole hand";
+    if (h.dofs.size() > 1) {
+      EXPECT_LT(moved, h.dofs.size() * h.joints.size()) << name << ": a subtree is not the whole hand";
+    }
   }
 }
 
