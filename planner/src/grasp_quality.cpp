@@ -41,23 +41,18 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 }  // namespace
 
 double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre, double radius,
-                           const WrenchQualityParams& p, double stop_at) {
+                           const WrenchQualityParams& p, double stop_at, const Vector6d* hint) {
   const std::vector<double> flat = cone_wrenches(contacts, centre, radius, p);
   const Eigen::Index m = static_cast<Eigen::Index>(flat.size() / 6);
   if (m == 0) return -1.0;
   const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> W(flat.data(), 6, m);
   auto support = [&](const Vector6d& u) { return (u.transpose() * W).maxCoeff(); };
-  std::vector<std::pair<double, Vector6d>> starts;
-  for (const Vector6d& u : wrench_directions()) starts.emplace_back(support(u), u);
-  std::sort(starts.begin(), starts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  double best = starts.front().first;
-  if (best <= stop_at) return best;
+  double best = std::numeric_limits<double>::infinity();
   // Projected gradient descent of a smoothed maximum (log-sum-exp, sharpened in stages) on
-  // the unit sphere, from the best three starts; the bound is the exact support function at
-  // the best point visited.
+  // the unit sphere from u; best becomes the exact support function at the best point
+  // visited. Returns true as soon as best <= stop_at.
   Eigen::VectorXd e(m);
-  for (std::size_t s = 0; s < std::min<std::size_t>(3, starts.size()); ++s) {
-    Vector6d u = starts[s].second;
+  auto descend = [&](Vector6d u) {
     double step = 0.1;
     for (double beta : {20.0, 80.0, 320.0}) {
       auto smooth = [&](const Vector6d& v, Vector6d* grad) {
@@ -86,10 +81,23 @@ double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eige
         }
         if (!moved) break;
         best = std::min(best, support(u));
-        if (best <= stop_at) return best;
+        if (best <= stop_at) return true;
       }
     }
+    return false;
+  };
+  if (hint && hint->norm() > 0.5) {  // a similar grasp's weakest direction first
+    const Vector6d u = hint->normalized();
+    best = support(u);
+    if (best <= stop_at || descend(u)) return best;
   }
+  std::vector<std::pair<double, Vector6d>> starts;
+  for (const Vector6d& u : wrench_directions()) starts.emplace_back(support(u), u);
+  std::sort(starts.begin(), starts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  best = std::min(best, starts.front().first);
+  if (best <= stop_at) return best;
+  for (std::size_t s = 0; s < std::min<std::size_t>(3, starts.size()); ++s)
+    if (descend(starts[s].second)) break;
   return best;
 }
 
@@ -109,15 +117,21 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
     double eps = std::numeric_limits<double>::infinity(), beyond = 0;
     bool inside = true;
     facetT* facet;
+    const facetT* nearest = nullptr;
     FORALLfacets {
       if (facet->offset >= 0) inside = false;  // the origin is on or beyond this facet
-      eps = std::min(eps, -facet->offset);
+      if (-facet->offset < eps) {
+        eps = -facet->offset;
+        nearest = facet;
+      }
       beyond = std::max(beyond, facet->offset);
     }
     q.volume = qh->totvol;
     q.force_closure = inside && eps > 1e-9;
     q.epsilon = q.force_closure ? eps : 0.0;
     q.margin = q.force_closure ? eps : -beyond;
+    if (q.force_closure && nearest)
+      for (int i = 0; i < 6; ++i) q.weakest_direction[i] = nearest->normal[i];
   }
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;

@@ -46,8 +46,9 @@ PlannedGrasp execute_pregrasp(const Evaluator& ev, const PlanRequest& req, Pregr
 
 /// PlannedGrasp::closure_bound of a closed grasp; the search stops once it is at most stop_at.
 double closure_bound(const Evaluator& ev, const PlanRequest& req, const ClosedGrasp& closed,
-                     double stop_at = -std::numeric_limits<double>::infinity()) {
-  return epsilon_upper_bound(closed.contacts, ev.object().centre_O, torque_radius(ev), req.wrench, stop_at);
+                     double stop_at = -std::numeric_limits<double>::infinity(),
+                     const Eigen::Matrix<double, 6, 1>* hint = nullptr) {
+  return epsilon_upper_bound(closed.contacts, ev.object().centre_O, torque_radius(ev), req.wrench, stop_at, hint);
 }
 
 /// The executed grasp's wrench space, from its hull (qhull, 5-45 ms).
@@ -114,12 +115,19 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
       // above 0), or with as clear a one and a larger epsilon. The closure bound is an upper
       // bound of epsilon, so a grasp whose bound cannot pass that is not scored (its search
       // stops there). The result is the same.
+      // The bound's search starts from the best's weakest direction then: a step is a small
+      // change of the best, so its epsilon is often about as low there. The hint only makes
+      // the bound lower (it stays an upper bound of epsilon), so it only saves hulls of steps
+      // that cannot win. While the best does not hold, the bound's value itself ranks the
+      // steps, and it is computed without a hint.
       double must_beat = -std::numeric_limits<double>::infinity();
+      const Eigen::Matrix<double, 6, 1>* hint = nullptr;
       if (std::get<0>(best_key)) {
         if (std::get<1>(best_key) && !g.start.clear) continue;
         must_beat = g.start.clear == std::get<1>(best_key) ? std::get<2>(best_key) : 0.0;
+        hint = &best.quality.weakest_direction;
       }
-      const double bound = closure_bound(ev, req, g.closed, must_beat);
+      const double bound = closure_bound(ev, req, g.closed, must_beat, hint);
       if (bound <= must_beat) continue;
       score_grasp(ev, fcl, req, bound, g);
       const auto key = closeness(g);

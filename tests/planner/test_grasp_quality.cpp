@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -340,6 +341,55 @@ TEST(WrenchQuality, UpperBoundIsNeverBelowTheHullsEpsilonAndProvesNoClosure) {
   EXPECT_EQ(epsilon_upper_bound({}, Eigen::Vector3d::Zero(), 1.0), -1.0);
   // Two antipodal contacts: no torque about their axis, so the bound is (at most) 0.
   EXPECT_LE(epsilon_upper_bound(on_sphere({{1, 0, 0}, {-1, 0, 0}}), Eigen::Vector3d::Zero(), 1.0), 1e-9);
+}
+
+TEST(WrenchQuality, WeakestDirectionGivesEpsilonAndAsAHintOnlyLowersTheBound) {
+  // The hull's nearest facet normal: a unit direction whose support value is epsilon. Used
+  // as the bound's first start for a slightly different grasp (a refinement step), the bound
+  // stays above that grasp's epsilon, is never above the bound without the hint, and is
+  // tight more often.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N(0, 1);
+  const double inf = std::numeric_limits<double>::infinity();
+  int closures = 0, tight_plain = 0, tight_hinted = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Eigen::Vector3d> dirs;
+    const int n = 3 + trial % 6;
+    for (int i = 0; i < n; ++i) dirs.emplace_back(N(rng), N(rng), N(rng));
+    WrenchQualityParams p;
+    p.friction = trial % 2 ? 1.0 : 0.5;
+    const auto c = on_sphere(dirs);
+    const WrenchQuality q = wrench_quality(c, Eigen::Vector3d::Zero(), 1.0, p);
+    if (!q.force_closure) {
+      EXPECT_EQ(q.weakest_direction.norm(), 0.0) << "trial " << trial;
+      continue;
+    }
+    ++closures;
+    EXPECT_NEAR(q.weakest_direction.norm(), 1.0, 1e-9);
+    // With stop_at = +inf the bound returns the hint's support value at once.
+    const double at_weakest = epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, p, inf, &q.weakest_direction);
+    EXPECT_NEAR(at_weakest, q.epsilon, 1e-6 + 1e-3 * q.epsilon) << "trial " << trial;
+    // A step: every contact moved by a few degrees.
+    std::vector<Eigen::Vector3d> moved;
+    for (const auto& d : dirs) moved.push_back(d.normalized() + 0.03 * Eigen::Vector3d(N(rng), N(rng), N(rng)));
+    const auto c2 = on_sphere(moved);
+    const WrenchQuality q2 = wrench_quality(c2, Eigen::Vector3d::Zero(), 1.0, p);
+    const double plain = epsilon_upper_bound(c2, Eigen::Vector3d::Zero(), 1.0, p);
+    const double hinted = epsilon_upper_bound(c2, Eigen::Vector3d::Zero(), 1.0, p, -inf, &q.weakest_direction);
+    EXPECT_LE(hinted, plain) << "trial " << trial;
+    if (q2.force_closure) {
+      EXPECT_GE(hinted, q2.epsilon - 1e-9) << "trial " << trial;
+      tight_plain += plain < 1.2 * q2.epsilon;
+      tight_hinted += hinted < 1.2 * q2.epsilon;
+    }
+  }
+  ASSERT_GT(closures, 40);
+  EXPECT_GT(tight_hinted, tight_plain + closures / 10) << "bounds within 1.2 x epsilon, with and without the hint";
+  // A zero hint (a grasp without closure) is ignored.
+  const auto c = on_sphere({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}});
+  const Eigen::Matrix<double, 6, 1> zero = Eigen::Matrix<double, 6, 1>::Zero();
+  EXPECT_EQ(epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, {}, -inf, &zero),
+            epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, {}));
 }
 
 TEST(PotentialWrenchSpace, OpposingContactsOnASphereAreInClosure) {

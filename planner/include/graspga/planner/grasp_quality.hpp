@@ -35,6 +35,11 @@ struct WrenchQuality {
   /// the wrenches span no full 6D hull (too few, or flat: e.g. no torque about some axis).
   /// How close a grasp is to force closure, for a search.
   double margin = -1;
+  /// In force closure: the outward unit normal of the hull's nearest facet, the wrench
+  /// direction the grasp resists least (its support function there is epsilon). Zero
+  /// otherwise. A good start for the bound of a slightly different grasp (the refinement's
+  /// steps).
+  Eigen::Matrix<double, 6, 1> weakest_direction = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 /// @param centre_O the object's centre of mass (torque origin); @param radius_m the largest
@@ -49,9 +54,15 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
 /// however the search ends; a value <= 0 proves that the grasp is not in force closure. The
 /// search stops as soon as it finds a value <= stop_at. 0.1-0.4 ms, against 5-60 ms for the
 /// hull; meant to skip hulls that cannot matter.
+///
+/// @param hint a unit 6D direction tried first (a similar grasp's
+/// WrenchQuality::weakest_direction), or null. It is evaluated, and descended from, only
+/// while no value <= stop_at is found; the search that follows is the one without a hint,
+/// so the result is never above the unhinted one.
 double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
                            double radius_m, const WrenchQualityParams& params = {},
-                           double stop_at = -std::numeric_limits<double>::infinity());
+                           double stop_at = -std::numeric_limits<double>::infinity(),
+                           const Eigen::Matrix<double, 6, 1>* hint = nullptr);
 
 struct ClosedGrasp {
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< hand base after the approach
