@@ -114,12 +114,10 @@ void refine_executed(const Evaluator& ev, const GraspObjective& objective, const
       // While the best holds, only a grasp that holds can win: with a clearer start (epsilon
       // above 0), or with as clear a one and a larger epsilon. The closure bound is an upper
       // bound of epsilon, so a grasp whose bound cannot pass that is not scored (its search
-      // stops there). The result is the same.
-      // The bound's search starts from the best's weakest direction then: a step is a small
-      // change of the best, so its epsilon is often about as low there. The hint only makes
-      // the bound lower (it stays an upper bound of epsilon), so it only saves hulls of steps
-      // that cannot win. While the best does not hold, the bound's value itself ranks the
-      // steps, and it is computed without a hint.
+      // stops there), and the search starts from the best's weakest direction: a step is a
+      // small change of the best, so it is usually about as weak there. Both only skip hulls
+      // of steps that cannot win; the result is the same. While the best does not hold, the
+      // bound's value itself ranks the steps, so it is computed in full and without a hint.
       double must_beat = -std::numeric_limits<double>::infinity();
       const Eigen::Matrix<double, 6, 1>* hint = nullptr;
       if (std::get<0>(best_key)) {
