@@ -30,10 +30,11 @@ find_package(yaml-cpp REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+add_subdirectory(core)
 add_subdirectory(perception)
 add_subdirectory(reconstruction)
 add_subdirectory(planner)
-add_subdirectory(data/generator)
+add_subdirectory(evaluation)
 add_subdirectory(apps)
 
 if(GRASPGA_BUILD_TESTS)

@@ -1,13 +1,15 @@
 #include "hands_command.hpp"
 
+#include "exit_codes.hpp"
+
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 
-#include "graspga/perception/errors.hpp"
-#include "graspga/planner/hand_check.hpp"
-#include "graspga/planner/hand_model.hpp"
-#include "graspga/planner/search_space.hpp"
+#include "graspga/core/error.hpp"
+#include "graspga/planner/hand/hand_check.hpp"
+#include "graspga/planner/hand/hand_model.hpp"
+#include "graspga/planner/problem/search_space.hpp"
 
 namespace graspga::app {
 
@@ -56,7 +58,7 @@ int run_hands(const HandsOptions& o) {
   for (const auto& p : r.problems) std::cout << "  problem: " << p << "\n";
   std::cout << (r.ok() ? "check passed" : "check FAILED") << " (" << r.problems.size() << " problems, "
             << r.warnings.size() << " warnings)\n";
-  return r.ok() ? 0 : static_cast<int>(ExitCode::kBadInput);
+  return r.ok() ? 0 : exit_code(ErrorKind::kBadInput);
 }
 
 }  // namespace graspga::app

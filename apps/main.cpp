@@ -2,7 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
+#include "exit_codes.hpp"
 #include "evaluate_command.hpp"
 #include "hands_command.hpp"
 #include "plan_command.hpp"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return static_cast<int>(ExitCode::kUsage);
+    return app::kExitUsage;
   }
   try {
     if (app.got_subcommand("segment")) return app::run_segment(seg);
@@ -44,10 +45,10 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("evaluate")) return app::run_evaluate(evaluate);
   } catch (const Error& e) {
     std::cerr << "graspga: error: " << e.what() << "\n";
-    return static_cast<int>(e.code());
+    return app::exit_code(e.kind());
   } catch (const std::exception& e) {
     std::cerr << "graspga: internal error: " << e.what() << "\n";
-    return static_cast<int>(ExitCode::kInternal);
+    return app::kExitInternal;
   }
   return 0;
 }

@@ -6,7 +6,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
+#include "graspga/core/mesh.hpp"
+#include "graspga/perception/io.hpp"
+#include "yaml_config.hpp"
 
 namespace graspga::app {
 namespace fs = std::filesystem;
@@ -58,36 +61,28 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
 }
 
 void PerceptionOptions::finalize() {
-  // A depth image without intrinsics: the camera_info.yaml beside it, if there is one (the
-  // layout of the bundled samples and of graspga-make-scenes); likewise its rgb.png.
-  if (!input.path.empty() && fs::path(input.path).extension() != ".pcd" && fs::path(input.path).extension() != ".ply") {
-    const fs::path dir = fs::path(input.path).parent_path();
-    if (input.intrinsics_path.empty() && fx == 0 && fs::is_regular_file(dir / "camera_info.yaml"))
-      input.intrinsics_path = (dir / "camera_info.yaml").string();
-    if (input.rgb_path.empty() && fs::is_regular_file(dir / "rgb.png") && fs::path(input.path).filename() != "rgb.png")
-      input.rgb_path = (dir / "rgb.png").string();
-  }
   const int given = (fx > 0) + (fy > 0) + (cx != 0) + (cy != 0);
   if (given > 0 && given < 4)
-    throw Error(ExitCode::kUsage, "--fx --fy --cx --cy must be given together (got " + std::to_string(given) + " of 4)");
+    throw Error(ErrorKind::kUsage, "--fx --fy --cx --cy must be given together (got " + std::to_string(given) + " of 4)");
   if (given == 4) {
     CameraIntrinsics K;
     K.fx = fx; K.fy = fy; K.cx = cx; K.cy = cy;
     input.intrinsics = K;
   }
+  input = with_companion_files(input);
   if (!crop.empty()) {
     seg.preprocess.crop_min_m = Eigen::Vector3f(crop[0], crop[1], crop[2]);
     seg.preprocess.crop_max_m = Eigen::Vector3f(crop[3], crop[4], crop[5]);
     if (!seg.preprocess.crop_box_enabled())
-      throw Error(ExitCode::kUsage, "--crop: each minimum must not exceed its maximum");
+      throw Error(ErrorKind::kUsage, "--crop: each minimum must not exceed its maximum");
   }
   if (!up.empty()) {
     Eigen::Vector3f u(up[0], up[1], up[2]);
-    if (!(u.norm() > 0)) throw Error(ExitCode::kUsage, "--up must be a non-zero vector");
+    if (!(u.norm() > 0)) throw Error(ErrorKind::kUsage, "--up must be a non-zero vector");
     seg.plane.up_hint_C = u.normalized();
   }
-  if (seg.preprocess.voxel_leaf_m < 0) throw Error(ExitCode::kUsage, "--voxel must be >= 0");
-  if (seg.plane.distance_threshold_m <= 0) throw Error(ExitCode::kUsage, "--plane-dist must be > 0");
+  if (seg.preprocess.voxel_leaf_m < 0) throw Error(ErrorKind::kUsage, "--voxel must be >= 0");
+  if (seg.plane.distance_threshold_m <= 0) throw Error(ErrorKind::kUsage, "--plane-dist must be > 0");
   recon.completion = parse_completion_method(completion);
   recon.mesh = parse_mesh_method(mesh);
 }
@@ -103,26 +98,15 @@ TargetSelector PerceptionOptions::selector() const {
   return TargetSelector::parse(object);
 }
 
-Perceived perceive(const PerceptionOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const TargetSelector selector = o.selector();
-  Perceived p;
-  const auto t0 = Clock::now();
-  p.input = load_input(o.input);
-  const auto t1 = Clock::now();
-  p.scene = segment_scene(p.input.cloud, o.seg);
-  p.target = choose_target(p.scene, p.input.cloud, selector);
-  p.load_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  p.segment_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
-  return p;
-}
-
 void add_segment_command(CLI::App& app, SegmentOptions& o) {
   auto* cmd = app.add_subcommand("segment", "find the table and the objects on it; write segments.json, labels, "
                                             "object clouds and meshes, and an overlay");
   add_perception_options(*cmd, o.perception);
   cmd->add_option("--out", o.out, "output folder (created; files in it with the same names are replaced)")->required();
   cmd->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
+  cmd->add_flag("--print-config", o.print_config, "print the options in force with their units and exit");
+  cmd->add_option("--config", o.config, "YAML file with any of these options by long name (flags override it)");
+  o.command = cmd;
 }
 
 void check_not_an_input(const std::string& path, const InputSpec& in) {
@@ -130,7 +114,7 @@ void check_not_an_input(const std::string& path, const InputSpec& in) {
   for (const std::string& p : {in.path, in.intrinsics_path, in.rgb_path}) {
     if (p.empty() || !fs::exists(path, ec) || !fs::exists(p, ec)) continue;
     if (fs::equivalent(path, p, ec))
-      throw Error(ExitCode::kOutput, path + ": refusing to overwrite an input file (choose another --out folder)");
+      throw Error(ErrorKind::kOutput, path + ": refusing to overwrite an input file (choose another --out folder)");
   }
 }
 
@@ -146,12 +130,17 @@ json matrix(const Eigen::Isometry3f& X) {
 
 }  // namespace
 
-int run_segment(const SegmentOptions& opt) {
+int run_segment(SegmentOptions& opt) {
   using Clock = std::chrono::steady_clock;
+  if (!opt.config.empty()) apply_config_file(*opt.command, opt.config);
+  if (opt.print_config) {
+    std::cout << describe_options(*opt.command);
+    return 0;
+  }
   PerceptionOptions po = opt.perception;
   po.finalize();
   const auto t0 = Clock::now();
-  const Perceived perceived = perceive(po);
+  const Perceived perceived = perceive(po.input, po.seg, po.selector());
   const LoadedInput& input = perceived.input;
   const Scene& scene = perceived.scene;
   const int target = perceived.target;
@@ -163,7 +152,7 @@ int run_segment(const SegmentOptions& opt) {
   std::error_code ec;
   fs::create_directories(opt.out, ec);
   if (ec || !fs::is_directory(opt.out))
-    throw Error(ExitCode::kOutput, opt.out + ": cannot create the output folder (" + ec.message() + ")");
+    throw Error(ErrorKind::kOutput, opt.out + ": cannot create the output folder (" + ec.message() + ")");
   auto out_path = [&](const std::string& name) {
     const std::string p = (fs::path(opt.out) / name).string();
     check_not_an_input(p, po.input);
@@ -254,7 +243,7 @@ int run_segment(const SegmentOptions& opt) {
     const std::string p = out_path("segments.json");
     std::ofstream f(p);
     f << j.dump(2) << '\n';
-    if (!f) throw Error(ExitCode::kOutput, p + ": cannot write");
+    if (!f) throw Error(ErrorKind::kOutput, p + ": cannot write");
   }
   if (!opt.quiet) {
     const auto& o = scene.objects[static_cast<std::size_t>(target)];

@@ -3,8 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "graspga/perception/input.hpp"
-#include "graspga/perception/segmentation.hpp"
+#include "graspga/perception/perceive.hpp"
 #include "graspga/reconstruction/object_model.hpp"
 
 namespace graspga::app {
@@ -26,24 +25,17 @@ struct PerceptionOptions {
 
 void add_perception_options(CLI::App& cmd, PerceptionOptions& o);
 
-/// Input loaded, scene segmented, target chosen: what `segment` and `plan` both start with.
-struct Perceived {
-  LoadedInput input;
-  Scene scene;
-  int target = 0;
-  double load_ms = 0, segment_ms = 0;
-};
-/// @pre `o` finalized.
-Perceived perceive(const PerceptionOptions& o);
-
 struct SegmentOptions {
   PerceptionOptions perception;
   std::string out;
   bool quiet = false;
+  bool print_config = false;
+  std::string config;
+  CLI::App* command = nullptr;
 };
 
 void add_segment_command(CLI::App& app, SegmentOptions& o);
-int run_segment(const SegmentOptions& o);
+int run_segment(SegmentOptions& o);
 
 /// Refuses to write into `path` when it is one of the user's input files.
 void check_not_an_input(const std::string& path, const InputSpec& in);

@@ -3,8 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
+#include <vector>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 
 namespace graspga::app {
 
@@ -13,32 +14,46 @@ void apply_config_file(CLI::App& cmd, const std::string& path) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw Error(ExitCode::kBadInput, path + ": config file not found or not readable");
+    throw Error(ErrorKind::kBadInput, path + ": config file not found or not readable");
   } catch (const YAML::Exception& e) {
-    throw Error(ExitCode::kUsage, path + ": malformed YAML: " + e.what());
+    throw Error(ErrorKind::kUsage, path + ": malformed YAML: " + e.what());
   }
   if (root.IsNull()) return;
-  if (!root.IsMap()) throw Error(ExitCode::kUsage, path + ": expected a map of option names to values");
+  if (!root.IsMap()) throw Error(ErrorKind::kUsage, path + ": expected a map of option names to values");
   for (const auto& kv : root) {
     const std::string name = kv.first.as<std::string>();
     CLI::Option* opt = cmd.get_option_no_throw("--" + name);
     if (!opt || name == "config" || name == "help")
-      throw Error(ExitCode::kUsage, path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
+      throw Error(ErrorKind::kUsage, path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
     if (opt->count() > 0) continue;  // the command line wins
     if (kv.second.IsSequence()) {
       for (const auto& v : kv.second) opt->add_result(v.as<std::string>());
     } else if (kv.second.IsScalar()) {
       opt->add_result(kv.second.as<std::string>());
     } else {
-      throw Error(ExitCode::kUsage, path + ": '" + name + "' must be a value or a list");
+      throw Error(ErrorKind::kUsage, path + ": '" + name + "' must be a value or a list");
     }
     try {
       opt->run_callback();
     } catch (const CLI::Error& e) {
-      throw Error(ExitCode::kUsage, path + ": '" + name + "': " + e.what());
+      throw Error(ErrorKind::kUsage, path + ": '" + name + "': " + e.what());
     }
   }
 }
+
+namespace {
+
+/// A YAML double-quoted scalar.
+std::string yaml_quoted(const std::string& v) {
+  std::string q = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+}  // namespace
 
 std::string describe_options(const CLI::App& cmd) {
   std::ostringstream out;
@@ -46,15 +61,33 @@ std::string describe_options(const CLI::App& cmd) {
     if (opt->get_lnames().empty()) continue;
     const std::string name = opt->get_lnames()[0];
     if (name == "help" || name == "config" || name == "print-config") continue;
-    std::string value;
-    if (opt->count() > 0) {
-      for (std::size_t i = 0; i < opt->results().size(); ++i) value += (i ? ", " : "") + opt->results()[i];
-      if (opt->results().size() > 1) value = "[" + value + "]";
-    } else {
-      value = opt->get_default_str();
+    std::vector<std::string> values;
+    if (opt->count() > 0)
+      values = opt->results();
+    else if (!opt->get_default_str().empty())
+      values = {opt->get_default_str()};
+    // A list's default reads "[a,b]": its items.
+    if (values.size() == 1 && values[0].size() >= 2 && values[0].front() == '[' && values[0].back() == ']') {
+      const std::string items = values[0].substr(1, values[0].size() - 2);
+      values.clear();
+      std::string item;
+      std::istringstream in(items);
+      while (std::getline(in, item, ',')) values.push_back(item);
     }
-    if (value.empty()) value = "~";
-    out << name << ": " << value << "  # " << opt->get_description() << (opt->count() ? "" : " (default)") << "\n";
+    const std::string note = "  # " + opt->get_description() + (opt->count() ? "" : " (default)");
+    if (values.empty()) {  // not set and no default: shown, but as a comment, so the file reads back
+      out << "# " << name << ":" << "  # " << opt->get_description() << " (not set)\n";
+      continue;
+    }
+    // A flag given: its results are "true"-like; a flag's default is empty, so it is skipped above.
+    std::string value;
+    if (values.size() == 1 && opt->get_expected_max() <= 1) {
+      value = yaml_quoted(values[0]);
+    } else {
+      for (std::size_t i = 0; i < values.size(); ++i) value += (i ? ", " : "") + yaml_quoted(values[i]);
+      value = "[" + value + "]";
+    }
+    out << name << ": " << value << note << "\n";
   }
   return out.str();
 }

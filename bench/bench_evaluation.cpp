@@ -11,10 +11,10 @@
 
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/segmentation.hpp"
-#include "graspga/planner/evaluator.hpp"
-#include "graspga/planner/grasp_quality.hpp"
-#include "graspga/planner/kinematics.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/planner/problem/evaluator.hpp"
+#include "graspga/planner/grasp/execution.hpp"
+#include "graspga/planner/hand/kinematics.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 namespace {
 using namespace graspga;

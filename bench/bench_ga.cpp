@@ -5,8 +5,8 @@
 
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/segmentation.hpp"
-#include "graspga/planner/grasp_objective.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/planner/search/grasp_objective.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 namespace {
 using namespace graspga;

@@ -9,7 +9,7 @@
 #include "graspga/perception/preprocess.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/reconstruction/object_model.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/reconstruction/object_model.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 using namespace graspga;
 

@@ -18,14 +18,15 @@
 #include <opencv2/imgproc.hpp>
 
 #include "graspga/perception/camera.hpp"
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/plot.hpp"
 #include "graspga/perception/segmentation.hpp"
-#include "graspga/planner/collision_checker.hpp"
-#include "graspga/planner/grasp_objective.hpp"
-#include "graspga/planner/pipeline.hpp"
-#include "graspga/planner/pregrasp.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/planner/problem/collision_checker.hpp"
+#include "graspga/planner/hand/hand_mesh.hpp"
+#include "graspga/planner/search/grasp_objective.hpp"
+#include "graspga/planner/plan/planner.hpp"
+#include "graspga/planner/grasp/pregrasp.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 using namespace graspga;
 namespace fs = std::filesystem;
@@ -53,11 +54,13 @@ const ObjectCase& object_case(const std::string& name) {
   return *slot;
 }
 
-OptimizerResult run_planner(const std::string& planner, const HandModel& hand, const ObjectGeometry& obj, std::int64_t evals,
+/// The paper's problem: Table I's space, the grid's clearance.
+ProblemParams paper_problem() { return PlannerParams::paper().problem; }
+
+OptimizerResult run_planner(OptimizerKind planner, const HandModel& hand, const ObjectGeometry& obj, std::int64_t evals,
                             std::uint64_t seed, int threads, const GaParams& ga = {}) {
-  const SearchSpace space = SearchSpace::paper(hand);
-  const Evaluator ev(hand, obj, space);
-  GraspObjective objective(ev, threads);
+  const GraspProblem problem(hand, obj, paper_problem());
+  GraspObjective objective(problem.evaluator(), threads);
   Termination stop;
   stop.max_evaluations = evals;
   return make_optimizer(planner, ga)->run(objective, stop, seed);
@@ -68,7 +71,7 @@ OptimizerResult run_planner(const std::string& planner, const HandModel& hand, c
 void render_pregrasp(const std::string& path, const HandModel& hand, const ObjectCase& oc, const Candidate& best) {
   const SearchSpace space = SearchSpace::paper(hand);
   HandState st = make_state(hand);
-  Eigen::VectorXd a = Eigen::Map<const Eigen::VectorXd>(best.genes.data() + 6, hand.eigengrasp_count());
+  Eigen::VectorXd a = space.amplitudes(best.genes.data());
   Eigen::VectorXd dofs;
   eigengrasps_to_dofs(hand, a, dofs);
   forward_kinematics(hand, space.base_pose(hand, best.genes.data()), dofs, st);
@@ -136,7 +139,8 @@ int main(int argc, char** argv) {
     const Rgb8 colours[4] = {{30, 80, 200}, {90, 170, 240}, {200, 40, 40}, {240, 120, 120}};
     int c = 0;
     for (const std::string planner : {"ga", "random"}) {
-      const OptimizerResult r = run_planner(planner, hand, glass.geometry, evaluations, 1, threads);
+      const OptimizerResult r = run_planner(parse_enum<OptimizerKind>(planner, "planner"), hand, glass.geometry,
+                                            evaluations, 1, threads);
       PlotSeries on{planner + " on-line", {}, {}, colours[c++]}, off{planner + " off-line", {}, {}, colours[c++]};
       for (const auto& h : r.history) {
         csv << planner << ',' << h.generation << ',' << h.evaluations << ',' << h.generation_best << ',' << h.best_so_far << ','
@@ -172,10 +176,9 @@ int main(int argc, char** argv) {
           gp.p_crossover = pc;
           gp.p_mutation = pm;
           std::vector<double> q;
+          const GraspProblem problem(hand, glass.geometry, paper_problem());
           for (int r = 0; r < runs; ++r) {
-            const SearchSpace space = SearchSpace::paper(hand);
-            const Evaluator ev(hand, glass.geometry, space);
-            GraspObjective objective(ev, threads);
+            GraspObjective objective(problem.evaluator(), threads);
             Termination stop;
             stop.max_generations = generations;
             q.push_back(make_ga(gp)->run(objective, stop, static_cast<std::uint64_t>(r + 1)).best.fitness);
@@ -228,17 +231,17 @@ int main(int argc, char** argv) {
         Candidate best;
         best.fitness = 1e18;
         std::size_t examined = 0, rejected = 0;
-        const SearchSpace space = SearchSpace::paper(hand);
-        const Evaluator ev(hand, oc.geometry, space);
+        const GraspProblem problem(hand, oc.geometry, paper_problem());
         for (int r = 0; r < runs; ++r) {
-          GraspObjective objective(ev, threads);
+          GraspObjective objective(problem.evaluator(), threads);
           Termination stop;
           stop.max_generations = generations;
           const OptimizerResult res = make_ga()->run(objective, stop, static_cast<std::uint64_t>(r + 1));
           // The final word on collision: FCL, over the run's best list.
           std::vector<Candidate> list = res.best_list;
           list.push_back(res.best);
-          const PregraspSelection sel = select_pregrasps(ev, list, list.size());
+          const PregraspSelection sel =
+              select_pregrasps(problem.evaluator(), problem.collision_checker(), list, list.size());
           examined += sel.candidates;
           rejected += sel.rejected_by_fcl;
           if (sel.pregrasps.empty()) continue;
@@ -281,12 +284,12 @@ int main(int argc, char** argv) {
     for (const std::string hname : {"barrett", "human", "parallel"}) {
       const HandModel hand = load_hand(hand_file(hname));
       for (const auto& [oname, mesh] : objects) {
-        const ObjectGeometry truth = make_object_geometry(sample_surface(mesh, 6000, 5), mesh);
-        const SearchSpace space = SearchSpace::scaled_to_object(hand, truth.extent_O_m);
-        QualityParams qp;
-        qp.collision_clearance_m = defaults::kClearanceM;
-        const Evaluator ev(hand, truth, space, qp);
-        const CollisionChecker fcl(hand, mesh);
+        const GraspProblem problem(hand, make_object_geometry(sample_surface(mesh, 6000, 5), mesh), ProblemParams{});
+        const ObjectGeometry& truth = problem.object();
+        const SearchSpace& space = problem.space();
+        const Evaluator& ev = problem.evaluator();
+        const CollisionChecker& fcl = problem.collision_checker();
+        const ExecutionParams ex;
         EvalWorkspace ws = ev.make_workspace();
         std::mt19937_64 rng(7);
         const GeneBounds& b = space.bounds();
@@ -312,15 +315,19 @@ int main(int argc, char** argv) {
               X_OA.linear() = R * Eigen::AngleAxisd(2 * M_PI * U(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
               X_OA.translation() = p.cast<double>() - (0.06 * U(rng)) * a;
               Eigen::VectorXd amp(hand.eigengrasp_count());
-              for (int k = 0; k < amp.size(); ++k) amp[k] = b.lower[6 + k] + (b.upper[6 + k] - b.lower[6 + k]) * U(rng);
+              for (int k = 0; k < amp.size(); ++k) {
+                const std::size_t g = static_cast<std::size_t>(SearchSpace::kPoseGenes + k);
+                amp[k] = b.lower[g] + (b.upper[g] - b.lower[g]) * U(rng);
+              }
               genes = space.genes_for(X_OA, amp);
             }
             if (ev.evaluate(genes.data(), ws).collides) continue;
             ++free[sampler];
             const Eigen::Isometry3d X = space.base_pose(hand, genes.data());
             const Eigen::VectorXd dofs = ws.dofs;
-            const Standoff start = make_standoff(ev, X, dofs, 0.02, 0.005);
-            const ClosedGrasp g = execute_grasp(ev, start.X_OB, start.dofs, start.approach_O, start.distance_m + 0.03);
+            const Standoff start = make_standoff(ev, X, dofs, ex.standoff_m, ex.start_clearance_m);
+            const ClosedGrasp g =
+                execute_grasp(ev, start.X_OB, start.dofs, start.approach_O, start.distance_m + ex.approach_extra_m);
             if (g.contacts.size() < 2 || fcl.check(g.state).any()) continue;
             hold[sampler] += wrench_quality(g.contacts, truth.centre_O, truth.radius_m).force_closure;
           }

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "graspga/perception/camera.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 namespace graspga::test {
 

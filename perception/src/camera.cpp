@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "graspga/perception/camera.hpp"
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
@@ -15,7 +15,7 @@ namespace {
 
 CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const std::string& path) {
   if (k.size() != 9)
-    throw Error(ExitCode::kBadInput, path + ": camera matrix must have 9 entries, found " + std::to_string(k.size()));
+    throw Error(ErrorKind::kBadInput, path + ": camera matrix must have 9 entries, found " + std::to_string(k.size()));
   CameraIntrinsics K;
   K.fx = k[0];
   K.cx = k[2];
@@ -24,7 +24,7 @@ CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const s
   K.width = w;
   K.height = h;
   if (!K.valid())
-    throw Error(ExitCode::kBadInput, path + ": camera matrix has non-positive focal lengths (fx=" +
+    throw Error(ErrorKind::kBadInput, path + ": camera matrix has non-positive focal lengths (fx=" +
                                          std::to_string(K.fx) + ", fy=" + std::to_string(K.fy) + ")");
   return K;
 }
@@ -34,16 +34,16 @@ CameraIntrinsics load_opencv(const std::string& path) {
   try {
     fs.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    throw Error(ExitCode::kBadInput, path + ": malformed OpenCV calibration file: " + e.what());
+    throw Error(ErrorKind::kBadInput, path + ": malformed OpenCV calibration file: " + e.what());
   }
-  if (!fs.isOpened()) throw Error(ExitCode::kBadInput, path + ": cannot parse OpenCV calibration file");
+  if (!fs.isOpened()) throw Error(ErrorKind::kBadInput, path + ": cannot parse OpenCV calibration file");
   cv::Mat K;
   for (const char* key : {"camera_matrix", "cameraMatrix", "K"}) {
     fs[key] >> K;
     if (!K.empty()) break;
   }
   if (K.empty() || K.total() != 9)
-    throw Error(ExitCode::kBadInput, path + ": expected a 3x3 'camera_matrix' (or 'cameraMatrix') entry");
+    throw Error(ErrorKind::kBadInput, path + ": expected a 3x3 'camera_matrix' (or 'cameraMatrix') entry");
   K.convertTo(K, CV_64F);
   std::vector<double> k(K.begin<double>(), K.end<double>());
   int w = 0, h = 0;
@@ -62,9 +62,9 @@ CameraIntrinsics load_ros(const std::string& path) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
-    throw Error(ExitCode::kBadInput, path + ": malformed YAML: " + e.what());
+    throw Error(ErrorKind::kBadInput, path + ": malformed YAML: " + e.what());
   }
-  if (!root.IsMap()) throw Error(ExitCode::kBadInput, path + ": expected a YAML mapping (ROS camera_info)");
+  if (!root.IsMap()) throw Error(ErrorKind::kBadInput, path + ": expected a YAML mapping (ROS camera_info)");
   try {
     std::vector<double> k;
     if (root["camera_matrix"] && root["camera_matrix"]["data"])
@@ -74,7 +74,7 @@ CameraIntrinsics load_ros(const std::string& path) {
     else if (root["k"])
       k = root["k"].as<std::vector<double>>();
     else
-      throw Error(ExitCode::kBadInput, path + ": expected 'camera_matrix: {data: [...]}' (ROS camera_info) or 'K'/'k', found neither");
+      throw Error(ErrorKind::kBadInput, path + ": expected 'camera_matrix: {data: [...]}' (ROS camera_info) or 'K'/'k', found neither");
     int w = 0, h = 0;
     if (root["image_width"]) w = root["image_width"].as<int>();
     else if (root["width"]) w = root["width"].as<int>();
@@ -82,7 +82,7 @@ CameraIntrinsics load_ros(const std::string& path) {
     else if (root["height"]) h = root["height"].as<int>();
     return from_matrix(k, w, h, path);
   } catch (const YAML::Exception& e) {
-    throw Error(ExitCode::kBadInput, path + ": malformed camera_info entry: " + e.what());
+    throw Error(ErrorKind::kBadInput, path + ": malformed camera_info entry: " + e.what());
   }
 }
 
@@ -107,18 +107,18 @@ void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, c
       << "  data: [0, 0, 0, 0, 0]\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
       << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << K.fx << ", 0, " << K.cx << ", 0, 0, " << K.fy
       << ", " << K.cy << ", 0, 0, 0, 1, 0]\n";
-  if (!out) throw Error(ExitCode::kOutput, path + ": cannot write camera_info YAML");
+  if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write camera_info YAML");
 }
 
 Cloud depth_to_cloud(const DepthImage& depth, const CameraIntrinsics& K, const RgbImage* rgb) {
-  if (!K.valid()) throw Error(ExitCode::kBadInput, "depth image given without valid intrinsics (use --intrinsics or --fx --fy --cx --cy)");
+  if (!K.valid()) throw Error(ErrorKind::kBadInput, "depth image given without valid intrinsics (use --intrinsics or --fx --fy --cx --cy)");
   if (K.width > 0 && K.height > 0 && (K.width != depth.width || K.height != depth.height))
-    throw Error(ExitCode::kBadInput, "depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+    throw Error(ErrorKind::kBadInput, "depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
                                          " but the intrinsics are for " + std::to_string(K.width) + "x" +
                                          std::to_string(K.height));
   const bool colour = rgb && !rgb->empty();
   if (colour && (rgb->width != depth.width || rgb->height != depth.height))
-    throw Error(ExitCode::kBadInput, "colour image is " + std::to_string(rgb->width) + "x" + std::to_string(rgb->height) +
+    throw Error(ErrorKind::kBadInput, "colour image is " + std::to_string(rgb->width) + "x" + std::to_string(rgb->height) +
                                          " but the depth image is " + std::to_string(depth.width) + "x" +
                                          std::to_string(depth.height));
   Cloud c;

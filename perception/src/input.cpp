@@ -1,6 +1,6 @@
 #include "graspga/perception/input.hpp"
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 
 namespace graspga {
 
@@ -16,7 +16,7 @@ LoadedInput load_input(const InputSpec& spec) {
     } else if (!spec.intrinsics_path.empty()) {
       K = load_intrinsics(spec.intrinsics_path);
     } else {
-      throw Error(ExitCode::kBadInput, spec.path + ": a depth image needs camera intrinsics: give --intrinsics "
+      throw Error(ErrorKind::kBadInput, spec.path + ": a depth image needs camera intrinsics: give --intrinsics "
                                                    "camera_info.yaml or --fx --fy --cx --cy");
     }
     if (!spec.rgb_path.empty()) in.rgb = load_rgb_image(spec.rgb_path);
@@ -24,13 +24,13 @@ LoadedInput load_input(const InputSpec& spec) {
     in.intrinsics = K;
   } else {
     in.cloud = load_cloud(spec.path);
-    if (in.cloud.empty()) throw Error(ExitCode::kEmptyCloud, spec.path + ": the cloud has no points");
+    if (in.cloud.empty()) throw Error(ErrorKind::kEmptyCloud, spec.path + ": the cloud has no points");
     if (in.cloud.organized()) {
       in.intrinsics = spec.intrinsics ? spec.intrinsics : estimate_intrinsics(in.cloud);
       if (!spec.rgb_path.empty()) {
         in.rgb = load_rgb_image(spec.rgb_path);
         if (in.rgb.width != in.cloud.width || in.rgb.height != in.cloud.height)
-          throw Error(ExitCode::kBadInput, spec.rgb_path + ": colour image is " + std::to_string(in.rgb.width) + "x" +
+          throw Error(ErrorKind::kBadInput, spec.rgb_path + ": colour image is " + std::to_string(in.rgb.width) + "x" +
                                                std::to_string(in.rgb.height) + " but the organized cloud is " +
                                                std::to_string(in.cloud.width) + "x" + std::to_string(in.cloud.height));
       } else if (in.cloud.has_colors()) {

@@ -5,7 +5,7 @@
 #include <cctype>
 #include <filesystem>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
@@ -13,15 +13,15 @@ namespace graspga {
 void check_readable_file(const std::string& path, const std::string& what) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
-    throw Error(ExitCode::kBadInput, path + ": " + what + " not found");
+    throw Error(ErrorKind::kBadInput, path + ": " + what + " not found");
   if (S_ISDIR(st.st_mode))
-    throw Error(ExitCode::kBadInput, path + ": expected a " + what + " file, found a directory");
+    throw Error(ErrorKind::kBadInput, path + ": expected a " + what + " file, found a directory");
   if (!S_ISREG(st.st_mode))
-    throw Error(ExitCode::kBadInput, path + ": expected a regular " + what + " file");
+    throw Error(ErrorKind::kBadInput, path + ": expected a regular " + what + " file");
   if (::access(path.c_str(), R_OK) != 0)
-    throw Error(ExitCode::kBadInput, path + ": " + what + " is not readable (permissions)");
+    throw Error(ErrorKind::kBadInput, path + ": " + what + " is not readable (permissions)");
   if (st.st_size == 0)
-    throw Error(ExitCode::kBadInput, path + ": " + what + " is empty (0 bytes)");
+    throw Error(ErrorKind::kBadInput, path + ": " + what + " is empty (0 bytes)");
 }
 
 InputKind input_kind(const std::string& path) {
@@ -30,7 +30,7 @@ InputKind input_kind(const std::string& path) {
   if (ext == ".pcd") return InputKind::kPcd;
   if (ext == ".ply") return InputKind::kPly;
   if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".exr") return InputKind::kDepthImage;
-  throw Error(ExitCode::kBadInput,
+  throw Error(ErrorKind::kBadInput,
               path + ": unknown input type '" + ext +
                   "' (expected .pcd or .ply cloud, or a .png/.tif/.tiff/.exr depth image)");
 }

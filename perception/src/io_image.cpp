@@ -1,11 +1,12 @@
 // Image input/output through OpenCV (kept inside this file).
+#include <stdexcept>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
@@ -30,10 +31,10 @@ cv::Mat read_image(const std::string& path, int flags, const std::string& what) 
   try {
     m = cv::imread(path, flags);
   } catch (const cv::Exception& e) {
-    throw Error(ExitCode::kBadInput, path + ": cannot decode " + what + ": " + e.what());
+    throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + ": " + e.what());
   }
   if (m.empty())
-    throw Error(ExitCode::kBadInput, path + ": cannot decode " + what + " (not an image OpenCV can read, or truncated)");
+    throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + " (not an image OpenCV can read, or truncated)");
   return m;
 }
 
@@ -44,17 +45,17 @@ void write_image(const std::string& path, const cv::Mat& m) {
   } catch (const cv::Exception& e) {
     ok = false;
   }
-  if (!ok) throw Error(ExitCode::kOutput, path + ": cannot write image");
+  if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot write image");
 }
 
 }  // namespace
 
 DepthImage load_depth_image(const std::string& path, double units_per_m) {
   if (!(units_per_m > 0))
-    throw Error(ExitCode::kUsage, "--depth-scale must be > 0 (units per metre), got " + std::to_string(units_per_m));
+    throw Error(ErrorKind::kUsage, "--depth-scale must be > 0 (units per metre), got " + std::to_string(units_per_m));
   cv::Mat m = read_image(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, "depth image");
   if (m.channels() != 1)
-    throw Error(ExitCode::kBadInput, path + ": expected a single-channel depth image (16-bit unsigned or 32-bit float), found " + describe(m) + " (a colour image? pass it with --rgb)");
+    throw Error(ErrorKind::kBadInput, path + ": expected a single-channel depth image (16-bit unsigned or 32-bit float), found " + describe(m) + " (a colour image? pass it with --rgb)");
   DepthImage out;
   out.width = m.cols;
   out.height = m.rows;
@@ -71,7 +72,7 @@ DepthImage load_depth_image(const std::string& path, double units_per_m) {
         out.depth_m[static_cast<std::size_t>(v) * m.cols + u] = std::isfinite(z) && z > 0 ? z : 0.f;
       }
   } else {
-    throw Error(ExitCode::kBadInput, path + ": expected a 16-bit unsigned or 32-bit float depth image, found " + describe(m) +
+    throw Error(ErrorKind::kBadInput, path + ": expected a 16-bit unsigned or 32-bit float depth image, found " + describe(m) +
                                          (m.depth() == CV_8U ? " (8-bit images cannot hold depth: is this the colour image?)" : ""));
   }
   return out;
@@ -115,7 +116,7 @@ void save_rgb_png(const std::string& path, const RgbImage& image) {
 
 void save_label_png(const std::string& path, int width, int height, const std::vector<std::uint16_t>& labels) {
   if (labels.size() != static_cast<std::size_t>(width) * height)
-    throw Error(ExitCode::kInternal, "save_label_png: expected " + std::to_string(width * height) + " labels, got " +
+    throw std::invalid_argument("save_label_png: expected " + std::to_string(width * height) + " labels, got " +
                                          std::to_string(labels.size()));
   cv::Mat m(height, width, CV_16UC1);
   std::memcpy(m.data, labels.data(), labels.size() * sizeof(std::uint16_t));

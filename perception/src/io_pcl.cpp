@@ -1,4 +1,5 @@
 // PCD and PLY input/output. The only translation unit that includes PCL's io headers.
+#include <stdexcept>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -10,7 +11,7 @@
 #include <fstream>
 #include <limits>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
@@ -49,10 +50,10 @@ Cloud blob_to_cloud(const pcl::PCLPointCloud2& blob, const std::string& path) {
   const auto* fy = find_field(blob, "y");
   const auto* fz = find_field(blob, "z");
   if (!fx || !fy || !fz)
-    throw Error(ExitCode::kBadInput, path + ": expected fields x, y, z; the file has none or only some");
+    throw Error(ErrorKind::kBadInput, path + ": expected fields x, y, z; the file has none or only some");
   const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
   if (blob.data.size() < n * blob.point_step)
-    throw Error(ExitCode::kBadInput, path + ": truncated: header declares " + std::to_string(n) +
+    throw Error(ErrorKind::kBadInput, path + ": truncated: header declares " + std::to_string(n) +
                                          " points, data holds " +
                                          std::to_string(blob.point_step ? blob.data.size() / blob.point_step : 0));
   Cloud cloud;
@@ -141,7 +142,7 @@ void write_pcd(const std::string& path, const pcl::PointCloud<PointT>& cloud) {
   // PCL's compressed writer refuses an empty cloud; ASCII writes a valid empty file.
   const int rc = cloud.empty() ? pcl::io::savePCDFileASCII(path, cloud)
                                : pcl::io::savePCDFileBinaryCompressed(path, cloud);
-  if (rc != 0) throw Error(ExitCode::kOutput, path + ": cannot write PCD file");
+  if (rc != 0) throw Error(ErrorKind::kOutput, path + ": cannot write PCD file");
 }
 
 }  // namespace
@@ -154,29 +155,29 @@ Cloud load_cloud(const std::string& path) {
   if (kind == InputKind::kPcd) {
     const std::string head = read_head(path, 1 << 16);
     if (head.find("FIELDS") == std::string::npos || head.find("DATA") == std::string::npos)
-      throw Error(ExitCode::kBadInput, path + ": not a PCD file (expected a header with FIELDS and DATA lines)");
+      throw Error(ErrorKind::kBadInput, path + ": not a PCD file (expected a header with FIELDS and DATA lines)");
     pcl::PCDReader reader;
     int rc = -1;
     try {
       rc = reader.read(path, blob);
     } catch (const std::exception& e) {
-      throw Error(ExitCode::kBadInput, path + ": malformed PCD: " + e.what());
+      throw Error(ErrorKind::kBadInput, path + ": malformed PCD: " + e.what());
     }
     if (rc != 0)
-      throw Error(ExitCode::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
+      throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
   } else if (kind == InputKind::kPly) {
     if (read_head(path, 3) != "ply")
-      throw Error(ExitCode::kBadInput, path + ": not a PLY file (expected the magic word 'ply')");
+      throw Error(ErrorKind::kBadInput, path + ": not a PLY file (expected the magic word 'ply')");
     pcl::PLYReader reader;
     int rc = -1;
     try {
       rc = reader.read(path, blob);
     } catch (const std::exception& e) {
-      throw Error(ExitCode::kBadInput, path + ": malformed PLY: " + e.what());
+      throw Error(ErrorKind::kBadInput, path + ": malformed PLY: " + e.what());
     }
-    if (rc != 0) throw Error(ExitCode::kBadInput, path + ": malformed or truncated PLY");
+    if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PLY");
   } else {
-    throw Error(ExitCode::kBadInput, path + ": expected a .pcd or .ply cloud, found an image (use it as a depth image)");
+    throw Error(ErrorKind::kBadInput, path + ": expected a .pcd or .ply cloud, found an image (use it as a depth image)");
   }
   return blob_to_cloud(blob, path);
 }
@@ -203,7 +204,7 @@ void save_cloud_pcd(const std::string& path, const Cloud& c) {
 
 void save_labeled_pcd(const std::string& path, const Cloud& c, const std::vector<std::uint16_t>& labels) {
   if (labels.size() != c.size())
-    throw Error(ExitCode::kInternal, "save_labeled_pcd: expected " + std::to_string(c.size()) +
+    throw std::invalid_argument("save_labeled_pcd: expected " + std::to_string(c.size()) +
                                          " labels, got " + std::to_string(labels.size()));
   pcl::PointCloud<pcl::PointXYZL> out;
   fill_xyz(out, c);

@@ -1,15 +1,16 @@
 // Segmentation overlay drawing (OpenCV stays here).
+#include <stdexcept>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/input.hpp"
 
 namespace graspga {
 
 RgbImage draw_label_overlay(const LoadedInput& input, const std::vector<std::uint16_t>& labels, int target_id) {
   const Cloud& c = input.cloud;
-  if (!c.organized()) throw Error(ExitCode::kInternal, "draw_label_overlay needs an organized input");
+  if (!c.organized()) throw std::invalid_argument("draw_label_overlay needs an organized input");
   const int W = c.width, H = c.height;
   cv::Mat img(H, W, CV_8UC3);
   if (!input.rgb.empty()) {

@@ -4,7 +4,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "graspga/perception/cloud.hpp"
+#include "graspga/core/cloud.hpp"
 #include "graspga/perception/preprocess.hpp"
 
 namespace graspga::detail {

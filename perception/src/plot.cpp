@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 
 namespace graspga {
 
@@ -50,7 +50,7 @@ void save_line_plot(const std::string& path, const std::string& title, const std
     ok = cv::imwrite(path, img);
   } catch (const cv::Exception&) {
   }
-  if (!ok) throw Error(ExitCode::kOutput, path + ": cannot write plot");
+  if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot write plot");
 }
 
 std::size_t draw_points(RgbImage& image, const CameraIntrinsics& K, const std::vector<Eigen::Vector3f>& pts,

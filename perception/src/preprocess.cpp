@@ -8,7 +8,7 @@
 #include <limits>
 #include <unordered_map>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "pcl_bridge.hpp"
 
 namespace graspga {
@@ -150,10 +150,10 @@ PclCloud::Ptr preprocess_pcl(const Cloud& input, const PreprocessParams& params)
     cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   }
   if (finite == 0)
-    throw Error(ExitCode::kEmptyCloud, "the cloud has no finite point (" + std::to_string(input.size()) +
+    throw Error(ErrorKind::kEmptyCloud, "the cloud has no finite point (" + std::to_string(input.size()) +
                                            " points, all NaN or infinite)");
   if (cloud->empty())
-    throw Error(ExitCode::kEmptyCloud, "no point left after the workspace crop (" + std::to_string(finite) +
+    throw Error(ErrorKind::kEmptyCloud, "no point left after the workspace crop (" + std::to_string(finite) +
                                            " finite points, none within --max-range " +
                                            std::to_string(params.max_range_m) + " m / the crop box)");
   if (params.voxel_leaf_m > 0) {
@@ -169,7 +169,7 @@ PclCloud::Ptr preprocess_pcl(const Cloud& input, const PreprocessParams& params)
     const double cell = params.voxel_leaf_m > 0 ? params.voxel_leaf_m : 0.01;
     cloud = statistical_outlier_removal(*cloud, params.sor_mean_k, params.sor_stddev_mul, static_cast<float>(cell));
   }
-  if (cloud->empty()) throw Error(ExitCode::kEmptyCloud, "no point left after outlier removal");
+  if (cloud->empty()) throw Error(ErrorKind::kEmptyCloud, "no point left after outlier removal");
   return cloud;
 }
 

@@ -17,7 +17,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "pcl_bridge.hpp"
 
 namespace graspga {
@@ -342,7 +342,7 @@ TargetSelector TargetSelector::parse(const std::string& text) {
     }
   } catch (const std::exception&) {
   }
-  throw Error(ExitCode::kUsage, "--object expects 'largest', 'nearest' or an object id K >= 0, got '" + text + "'");
+  throw Error(ErrorKind::kUsage, "--object expects 'largest', 'nearest' or an object id K >= 0, got '" + text + "'");
 }
 
 Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
@@ -411,7 +411,7 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
                                  ? "; most points have z < 0: this cloud is not in the camera optical frame (z forward), "
                                    "give the table's up direction in its frame with --up"
                                  : "";
-    throw Error(ExitCode::kNoPlane,
+    throw Error(ErrorKind::kNoPlane,
                 "no support plane: no plane within " + std::to_string(static_cast<int>(params.plane.max_angle_deg)) +
                     " deg of the up direction holds " + std::to_string(static_cast<int>(100 * params.plane.min_inlier_fraction)) +
                     "% of the " + std::to_string(cloud->size()) +
@@ -420,7 +420,7 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   scene.plane = chosen->plane;
   scene.table_hull_C = outcome.hull_C;
   if (outcome.objects.empty())
-    throw Error(ExitCode::kNoObject, "a support plane was found but no object on it (" + tried +
+    throw Error(ErrorKind::kNoObject, "a support plane was found but no object on it (" + tried +
                                          "; size bounds " + std::to_string(params.cluster.min_extent_m) + ".." +
                                          std::to_string(params.cluster.max_extent_m) + " m, at least " +
                                          std::to_string(params.cluster.min_points) + " points)");
@@ -439,7 +439,7 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
 
 int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& sel) {
   using Mode = TargetSelector::Mode;
-  if (scene.objects.empty()) throw Error(ExitCode::kNoObject, "no object to choose from");
+  if (scene.objects.empty()) throw Error(ErrorKind::kNoObject, "no object to choose from");
   switch (sel.mode) {
     case Mode::kLargest:
       return 0;  // objects are sorted by size
@@ -451,15 +451,15 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
     }
     case Mode::kIndex:
       if (sel.index < 0 || sel.index >= static_cast<int>(scene.objects.size()))
-        throw Error(ExitCode::kUsage, "--object " + std::to_string(sel.index) + ": only " +
+        throw Error(ErrorKind::kUsage, "--object " + std::to_string(sel.index) + ": only " +
                                           std::to_string(scene.objects.size()) + " object(s) found (ids 0.." +
                                           std::to_string(scene.objects.size() - 1) + ")");
       return sel.index;
     case Mode::kPixel: {
       if (!input.organized())
-        throw Error(ExitCode::kUsage, "--object-pixel needs an organized cloud or a depth image");
+        throw Error(ErrorKind::kUsage, "--object-pixel needs an organized cloud or a depth image");
       if (sel.pixel_u < 0 || sel.pixel_v < 0 || sel.pixel_u >= input.width || sel.pixel_v >= input.height)
-        throw Error(ExitCode::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
+        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
                                           " is outside the " + std::to_string(input.width) + "x" +
                                           std::to_string(input.height) + " image");
       // The pixel itself, else the nearest object pixel within 10 px.
@@ -477,7 +477,7 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
           }
         }
       if (best < 0)
-        throw Error(ExitCode::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
+        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
                                           ": no object within 10 px of that pixel");
       return best;
     }

@@ -7,7 +7,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "meshing.hpp"
 
 namespace graspga {
@@ -437,7 +437,7 @@ std::vector<Eigen::Vector3f> ObjectModel::points_O() const {
 
 ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, const ReconstructionParams& prm) {
   if (seg.points_C.size() < 4)
-    throw Error(ExitCode::kNoObject, "object " + std::to_string(seg.id) + " has " + std::to_string(seg.points_C.size()) +
+    throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + " has " + std::to_string(seg.points_C.size()) +
                                          " points: too few to model");
   ObjectModel m;
   m.points_C = seg.points_C;
@@ -461,7 +461,7 @@ ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, con
     m.mesh_C = detail::mesh_points(m.points_C, m.normals_C, prm.mesh, prm, nullptr);
   }
   if (m.mesh_C.empty())
-    throw Error(ExitCode::kNoObject, "object " + std::to_string(seg.id) + ": cannot build a " + to_string(prm.mesh) +
+    throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + ": cannot build a " + to_string(prm.mesh) +
                                          " mesh (points degenerate: on a line or a plane?)");
   return m;
 }
@@ -471,13 +471,13 @@ MeshMethod parse_mesh_method(const std::string& s) {
   if (s == "poisson") return MeshMethod::kPoisson;
   if (s == "greedy") return MeshMethod::kGreedy;
   if (s == "heightfield") return MeshMethod::kHeightField;
-  throw Error(ExitCode::kUsage, "--mesh expects hull, heightfield, poisson or greedy, got '" + s + "'");
+  throw Error(ErrorKind::kUsage, "--mesh expects hull, heightfield, poisson or greedy, got '" + s + "'");
 }
 
 CompletionMethod parse_completion_method(const std::string& s) {
   if (s == "mirror") return CompletionMethod::kMirror;
   if (s == "none") return CompletionMethod::kNone;
-  throw Error(ExitCode::kUsage, "--completion expects mirror or none, got '" + s + "'");
+  throw Error(ErrorKind::kUsage, "--completion expects mirror or none, got '" + s + "'");
 }
 
 const char* to_string(MeshMethod m) {

@@ -9,8 +9,8 @@
 
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/io.hpp"
-#include "graspga/planner/hand_model.hpp"
-#include "graspga/planner/kinematics.hpp"
+#include "graspga/planner/hand/hand_model.hpp"
+#include "graspga/planner/hand/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace graspga {
@@ -28,11 +28,10 @@ std::string sample() { return std::string(GRASPGA_SOURCE_DIR) + "/data/samples/g
 
 void expect_valid_grasps_json(const nlohmann::json& j, std::size_t dofs) {
   EXPECT_EQ(j["schema"], "graspga.grasps/1");
-  for (const char* k : {"input", "hand", "planner", "object", "pregrasps", "timings_ms", "verification"})
+  for (const char* k : {"input", "hand", "status", "params", "planner", "object", "pregrasps", "timings_ms", "verification"})
     EXPECT_TRUE(j.contains(k)) << k;
   ASSERT_GE(j["pregrasps"].size(), 1u);
   for (const auto& p : j["pregrasps"]) {
-    EXPECT_TRUE(p["collision_free"].get<bool>());
     EXPECT_EQ(p["pose_camera"]["matrix"].size(), 4u);
     EXPECT_EQ(p["pose_camera"]["quaternion_xyzw"].size(), 4u);
     EXPECT_EQ(p["pose_object"]["position_m"].size(), 3u);
@@ -157,9 +156,25 @@ TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
   // --print-config shows the values in force with their units.
   r = graspga("plan " + sample() + " --config " + dir + "/cfg.yaml --print-config");
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.out.find("hand: human"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("voxel: 0.005"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hand: \"human\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("voxel: \"0.005\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" m (0 = off)"), std::string::npos);
+  // What --print-config prints reads back with --config, unchanged.
+  std::ofstream(dir + "/printed.yaml") << r.out;
+  const Result again = graspga("plan " + sample() + " --config " + dir + "/printed.yaml --print-config");
+  ASSERT_EQ(again.code, 0) << again.out;
+  auto strip_default_marks = [](std::string t) {  // read back, every option counts as given
+    for (std::size_t p; (p = t.find(" (default)")) != std::string::npos;) t.erase(p, 10);
+    return t;
+  };
+  EXPECT_EQ(strip_default_marks(again.out), strip_default_marks(r.out));
+  // And so does the segmenter's.
+  const Result seg = graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
+  EXPECT_EQ(seg.code, 3) << seg.out;  // a missing config file is bad input
+  std::ofstream(dir + "/seg.yaml") << "voxel: 0.004\n";
+  const Result seg2 = graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
+  ASSERT_EQ(seg2.code, 0) << seg2.out;
+  EXPECT_NE(seg2.out.find("voxel: \"0.004\""), std::string::npos) << seg2.out;
 }
 
 TEST(Plan, NoPregraspSaysWhyWithItsOwnExitCode) {
@@ -184,7 +199,10 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, 1 + 2 * 2);  // header + objects x configs
   EXPECT_NE(r.out.find("opposition:epsilon"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(out + "/summary.md"));
+  std::ifstream summary(out + "/summary.md");
+  const std::string md((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("| barrett | opposition:epsilon | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| barrett | paper | 2 |"), std::string::npos) << md;
   int pictures = 0;
   for (const auto& e : std::filesystem::directory_iterator(out + "/pictures")) pictures += e.path().extension() == ".png";
   EXPECT_EQ(pictures, 4);
@@ -210,80 +228,21 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   EXPECT_EQ(graspga("evaluate --configs sideways --out " + out).code, 2);
 }
 
-/// Scenes where the default planner's top grasp holds on the ground truth (collision-free
-/// start, force closure after the executed grasp), per configuration, from results.csv.
-std::map<std::string, int> holds_per_config(const std::string& csv_path) {
-  std::ifstream csv(csv_path);
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::string> names;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
-  auto col = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
-  const auto cfg = col("config"), freec = col("gt_pregrasp_collision_free"), fc = col("gt_force_closure");
-  std::map<std::string, int> out;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> f;
-    for (std::stringstream ss(line); std::getline(ss, line, ',');) f.push_back(line);
-    out[f[static_cast<std::size_t>(cfg)]] += f[static_cast<std::size_t>(freec)] == "1" && f[static_cast<std::size_t>(fc)] == "1";
-  }
-  return out;
-}
-
-TEST(Evaluate, TheDefaultPlannerHoldsFarMoreOftenThanThePapers) {
-  // 8 scenes (4 objects, 2 views) planned with the default budget: the paper's planner and
-  // the default one (closure objective, executed grasps ranked by epsilon), judged on the truth.
-  // Measured: the default 8 of 8, the paper's planner 0 (before the round-object completion
-  // and the refinement: 7 and 3).
-  const std::string out = test::temp_dir("evaluate_fc");
-  const Result r = graspga("evaluate --objects glass,bottle,mustard,gelatin --poses 1 --views 2 "
-                           "--configs paper,closure:epsilon --threads 2 -q --out " + out);  // the same plans on any machine
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto holds = holds_per_config(out + "/results.csv");
-  RecordProperty("paper_holds", holds.at("paper"));
-  RecordProperty("default_holds", holds.at("closure:epsilon"));
-  EXPECT_GE(holds.at("closure:epsilon"), 6) << "of 8";
-  EXPECT_GE(holds.at("closure:epsilon"), holds.at("paper") + 4);
-}
-
-TEST(Plan, DefaultsRankExecutedGraspsThatHoldFirst) {
-  const std::string out = test::temp_dir("plan_default");
-  ASSERT_EQ(graspga("plan " + sample() + " -q --out " + out).code, 0);
-  const auto j = load(out + "/grasps.json");
-  EXPECT_EQ(j["planner"]["objective"], "closure");
-  EXPECT_EQ(j["planner"]["rank_by"], "epsilon");
-  const auto& p = j["pregrasps"];
-  ASSERT_GE(p.size(), 1u);
-  // The best grasp holds on the model; grasps that hold come before those that do not.
-  auto holds = [&](std::size_t k) {
-    return p[k]["closed_grasp"]["collision_free"].get<bool>() && p[k]["closed_grasp"]["force_closure"].get<bool>();
-  };
-  EXPECT_TRUE(holds(0));
-  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_GE(holds(k - 1), holds(k));
-  // The execution: a start backed off along the approach direction, clear of the model, and
-  // the closed grasp's pose after the guarded approach, further along that direction.
-  const auto& e = p[0]["execution"];
-  EXPECT_GE(e["standoff_m"].get<double>(), 0.0);
-  EXPECT_LE(e["standoff_m"].get<double>(), 0.02 + 1e-12);
-  EXPECT_LE(e["approach_travelled_m"].get<double>(), e["approach_max_m"].get<double>() + 1e-9);
-  const auto& a = e["approach_direction_object"];
-  const auto& s0 = e["start_pose_object"]["position_m"];
-  const auto& s1 = p[0]["closed_grasp"]["pose_object"]["position_m"];
-  double along = 0;
-  for (int i = 0; i < 3; ++i) along += (s1[i].get<double>() - s0[i].get<double>()) * a[i].get<double>();
-  EXPECT_NEAR(along, e["approach_travelled_m"].get<double>(), 1e-6);
-}
-
 TEST(Plan, PaperPresetAndOtherObjectives) {
   const std::string out = test::temp_dir("plan_paper");
   ASSERT_EQ(graspga("plan " + sample() + " --paper -q --out " + out).code, 0);
   auto j = load(out + "/grasps.json");
-  EXPECT_EQ(j["planner"]["objective"], "q");
-  EXPECT_EQ(j["planner"]["rank_by"], "q");
-  EXPECT_EQ(j["planner"]["space"], "paper");
-  EXPECT_EQ(j["planner"]["restarts"], 1);
-  EXPECT_EQ(j["planner"]["refine"], 0);  // the paper's grasps are the search's, unrefined
-  EXPECT_EQ(j["planner"]["escalate_below"].get<double>(), 0.0);  // nor escalated
-  EXPECT_EQ(j["planner"]["standoff_m"].get<double>(), 0.0);
+  // Every field where PlannerParams::paper() differs from the defaults, as the echo shows it.
+  const auto& e = j["params"];
+  EXPECT_EQ(e["search"]["objective"], "q");
+  EXPECT_EQ(e["ranking"]["rank_by"], "q");
+  EXPECT_EQ(e["problem"]["space"], "paper");
+  EXPECT_EQ(e["problem"]["clearance_m"].get<double>(), 0.001);
+  EXPECT_EQ(e["search"]["restarts"], 1);
+  EXPECT_EQ(e["refinement"]["refine"], 0);  // the paper's grasps are the search's, unrefined
+  EXPECT_EQ(e["escalation"]["escalate_below"].get<double>(), 0.0);  // nor escalated
+  EXPECT_EQ(e["execution"]["standoff_m"].get<double>(), 0.0);
+  EXPECT_EQ(j["status"], "ranked_by_q");
   // Ranked by Q, and closed where the search left it (no approach).
   const auto& p = j["pregrasps"];
   for (std::size_t k = 1; k < p.size(); ++k) EXPECT_LE(p[k - 1]["q_mm"].get<double>(), p[k]["q_mm"].get<double>());
@@ -291,68 +250,24 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   // An explicit option still wins over the preset.
   ASSERT_EQ(graspga("plan " + sample() + " --paper --objective opposition --evaluations 20000 -q --out " + out).code, 0);
   j = load(out + "/grasps.json");
-  EXPECT_EQ(j["planner"]["objective"], "opposition");
-  EXPECT_EQ(j["planner"]["space"], "paper");
+  EXPECT_EQ(j["params"]["search"]["objective"], "opposition");
+  EXPECT_EQ(j["params"]["problem"]["space"], "paper");
   EXPECT_EQ(graspga("plan " + sample() + " --objective beauty --out " + out).code, 2);
 }
 
-TEST(Plan, WarnsWhenNoGraspHoldsOnTheModel) {
-  // The bundled mixed sample: object 0 is the saucer (22 mm tall), which the Barrett does
-  // not hold (docs/holding.md, "Flat objects"); object 3 is the glass, which it does.
+TEST(Plan, WarningsArePrintedAndWritten) {
+  // The bundled mixed sample's saucer (object 0): without the escalation none of its grasps
+  // holds on the model (tests/planner/test_plan.cpp has the library's side).
   const std::string mixed = std::string(GRASPGA_SOURCE_DIR) + "/data/samples/mixed/depth.png";
   const std::string out = test::temp_dir("plan_warn");
-  // Without the escalation none of the saucer's grasps holds on the model.
-  Result r = graspga("plan " + mixed + " --object 0 --escalate-below 0 --out " + out);
+  const Result r = graspga("plan " + mixed + " --object 0 --escalate-below 0 --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;  // grasps were found: not an error
-  auto j = load(out + "/grasps.json");
+  const auto j = load(out + "/grasps.json");
+  EXPECT_EQ(j["status"], "none_hold");
   ASSERT_TRUE(j.contains("warnings"));
   const std::string w = j["warnings"][0];
   EXPECT_NE(w.find("none of the 5 grasps holds on the model"), std::string::npos) << w;
-  EXPECT_NE(w.find("--hand human or parallel"), std::string::npos) << w;
-  EXPECT_NE(r.out.find("warning: none of the"), std::string::npos) << r.out;
-  for (const auto& g : j["pregrasps"]) EXPECT_FALSE(g["closed_grasp"]["force_closure"].get<bool>() && g["closed_grasp"]["collision_free"].get<bool>());
-  // With it (the default) the best grasp holds on the model, but weakly: that is said too.
-  r = graspga("plan " + mixed + " --object 0 -q --out " + out);
-  ASSERT_EQ(r.code, 0) << r.out;
-  j = load(out + "/grasps.json");
-  EXPECT_TRUE(j["planner"]["escalated"].get<bool>());
-  ASSERT_TRUE(j.contains("warnings"));
-  const auto& top = j["pregrasps"][0]["closed_grasp"];
-  EXPECT_TRUE(top["force_closure"].get<bool>() && top["collision_free"].get<bool>());
-  EXPECT_LT(top["epsilon"].get<double>(), 0.05);
-  EXPECT_NE(j["warnings"][0].get<std::string>().find("holds on the model only weakly"), std::string::npos);
-  r = graspga("plan " + mixed + " --object 3 -q --out " + out);
-  ASSERT_EQ(r.code, 0) << r.out;
-  j = load(out + "/grasps.json");
-  EXPECT_FALSE(j.contains("warnings"));
-  EXPECT_FALSE(j["planner"]["escalated"].get<bool>());
-}
-
-TEST(Plan, RealMugRecording) {
-  const std::string path = test::pcl_data() + "/table_scene_mug_stereo_textured.pcd";
-  GRASPGA_REQUIRE_FILE(path);
-  const std::string out = test::temp_dir("plan_mug");
-  const Result r = graspga("plan " + path + " -q --out " + out);
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto j = load(out + "/grasps.json");
-  expect_valid_grasps_json(j, 4);
-  // The top grasp is at the mug (Q well under the 100 mm limit) and holds on its model.
-  // Measured: Q 81 mm, epsilon 0.032 with 6 contacts (0.005 and 3 before the refinement).
-  const auto& top = j["pregrasps"][0];
-  EXPECT_LT(top["q_mm"].get<double>(), 90.0);
-  EXPECT_TRUE(top["closed_grasp"]["force_closure"].get<bool>());
-  EXPECT_TRUE(top["closed_grasp"]["collision_free"].get<bool>());
-  EXPECT_GT(top["closed_grasp"]["epsilon"].get<double>(), 0.01);
-}
-
-TEST(Plan, RealKinectFrameFromTheSharedData) {
-  const std::string path = test::shared_data() + "/grabber_frame/frame_20121214T142255.814212.pcd";
-  GRASPGA_REQUIRE_FILE(path);
-  const std::string out = test::temp_dir("plan_grabber");
-  // The box (object 1) is the graspable one; the laptop is too big for the hand.
-  const Result r = graspga("plan " + path + " --max-extent 0.8 --object 1 -q --out " + out);
-  ASSERT_EQ(r.code, 0) << r.out;
-  expect_valid_grasps_json(load(out + "/grasps.json"), 4);
+  EXPECT_NE(r.out.find("warning: " + w), std::string::npos) << r.out;
 }
 
 TEST(Hands, ListsDofsWithHowTheyClose) {

@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "graspga/perception/camera.hpp"
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 #include "test_support.hpp"
 
@@ -45,7 +45,7 @@ TEST(Camera, MalformedIntrinsicsNameTheProblem) {
       load_intrinsics(dir + f);
       ADD_FAILURE() << f << " was accepted";
     } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ExitCode::kBadInput) << f;
+      EXPECT_EQ(e.kind(), ErrorKind::kBadInput) << f;
       EXPECT_NE(std::string(e.what()).find(f + 1), std::string::npos) << e.what();
     }
   }

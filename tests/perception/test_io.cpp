@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <optional>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/input.hpp"
 #include "graspga/perception/io.hpp"
 #include "test_support.hpp"
@@ -11,14 +13,14 @@
 namespace graspga {
 namespace {
 
-ExitCode code_of(const std::function<void()>& f, std::string* message = nullptr) {
+std::optional<ErrorKind> code_of(const std::function<void()>& f, std::string* message = nullptr) {
   try {
     f();
   } catch (const Error& e) {
     if (message) *message = e.what();
-    return e.code();
+    return e.kind();
   }
-  return ExitCode::kOk;
+  return std::nullopt;
 }
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
@@ -84,14 +86,14 @@ TEST(Io, BadInputsGiveTheDocumentedCode) {
   const std::string dir = test::temp_dir("io_bad");
   std::string msg;
   write_text(dir + "/empty.pcd", "");
-  EXPECT_EQ(code_of([&] { load_cloud(dir + "/empty.pcd"); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_cloud(dir + "/empty.pcd"); }, &msg), ErrorKind::kBadInput);
   EXPECT_NE(msg.find("empty"), std::string::npos) << msg;
 
-  EXPECT_EQ(code_of([&] { load_cloud(dir + "/missing.pcd"); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_cloud(dir + "/missing.pcd"); }, &msg), ErrorKind::kBadInput);
   EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
 
   write_text(dir + "/text.pcd", "hello, I am not a point cloud\n");
-  EXPECT_EQ(code_of([&] { load_cloud(dir + "/text.pcd"); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_cloud(dir + "/text.pcd"); }, &msg), ErrorKind::kBadInput);
 
   // Truncated: binary and ascii bodies shorter than the header says.
   Cloud c = small_cloud(false);
@@ -99,10 +101,10 @@ TEST(Io, BadInputsGiveTheDocumentedCode) {
   std::ifstream in(dir + "/full.pcd", std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
   write_text(dir + "/trunc.pcd", bytes.substr(0, bytes.size() - 40));
-  EXPECT_EQ(code_of([&] { load_cloud(dir + "/trunc.pcd"); }, &msg), ExitCode::kBadInput) << msg;
+  EXPECT_EQ(code_of([&] { load_cloud(dir + "/trunc.pcd"); }, &msg), ErrorKind::kBadInput) << msg;
   write_text(dir + "/trunc_ascii.pcd",
              "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n0 0 1\n0 1 1\n");
-  EXPECT_EQ(code_of([&] { load_cloud(dir + "/trunc_ascii.pcd"); }, &msg), ExitCode::kBadInput) << msg;
+  EXPECT_EQ(code_of([&] { load_cloud(dir + "/trunc_ascii.pcd"); }, &msg), ErrorKind::kBadInput) << msg;
 
   // A cloud of NaNs loads, and segmentation says it is empty.
   write_text(dir + "/nan.pcd",
@@ -111,9 +113,9 @@ TEST(Io, BadInputsGiveTheDocumentedCode) {
   const Cloud nan = load_cloud(dir + "/nan.pcd");
   EXPECT_EQ(nan.count_finite(), 0u);
 
-  EXPECT_EQ(code_of([&] { input_kind(dir + "/x.xyz"); }), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { input_kind(dir + "/x.xyz"); }), ErrorKind::kBadInput);
   std::filesystem::create_directories(dir + "/folder.pcd");
-  EXPECT_EQ(code_of([&] { load_cloud(dir + "/folder.pcd"); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_cloud(dir + "/folder.pcd"); }, &msg), ErrorKind::kBadInput);
   EXPECT_NE(msg.find("directory"), std::string::npos) << msg;
 }
 
@@ -125,12 +127,12 @@ TEST(Io, ColourImageAsDepthIsRefused) {
   rgb.pixels.assign(48, Rgb8{1, 2, 3});
   save_rgb_png(dir + "/rgb.png", rgb);
   std::string msg;
-  EXPECT_EQ(code_of([&] { load_depth_image(dir + "/rgb.png"); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_depth_image(dir + "/rgb.png"); }, &msg), ErrorKind::kBadInput);
   EXPECT_NE(msg.find("colour"), std::string::npos) << msg;
   // 8-bit grey
   std::vector<std::uint16_t> dummy(48, 1);
   write_text(dir + "/junk.png", "\x89PNG but not really");
-  EXPECT_EQ(code_of([&] { load_depth_image(dir + "/junk.png"); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_depth_image(dir + "/junk.png"); }, &msg), ErrorKind::kBadInput);
 }
 
 TEST(Io, DepthImageNeedsMatchingIntrinsics) {
@@ -143,7 +145,7 @@ TEST(Io, DepthImageNeedsMatchingIntrinsics) {
   InputSpec spec;
   spec.path = dir + "/d.png";
   std::string msg;
-  EXPECT_EQ(code_of([&] { load_input(spec); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_input(spec); }, &msg), ErrorKind::kBadInput);
   EXPECT_NE(msg.find("intrinsics"), std::string::npos) << msg;
   CameraIntrinsics K;
   K.fx = K.fy = 10;
@@ -153,7 +155,7 @@ TEST(Io, DepthImageNeedsMatchingIntrinsics) {
   K.height = 12;
   save_camera_info_yaml(dir + "/k.yaml", K, "t");
   spec.intrinsics_path = dir + "/k.yaml";
-  EXPECT_EQ(code_of([&] { load_input(spec); }, &msg), ExitCode::kBadInput);
+  EXPECT_EQ(code_of([&] { load_input(spec); }, &msg), ErrorKind::kBadInput);
   EXPECT_NE(msg.find("16x12"), std::string::npos) << msg;
   K.width = 8;
   K.height = 6;

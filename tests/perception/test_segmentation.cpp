@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "test_support.hpp"
@@ -93,7 +93,7 @@ TEST(Segmentation, FailuresHaveDistinctCodes) {
     segment_scene(nan, {});
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ExitCode::kEmptyCloud);
+    EXPECT_EQ(e.kind(), ErrorKind::kEmptyCloud);
   }
   // A wall facing the camera: a plane, but not a table (the normal constraint rejects it).
   std::mt19937 rng(1);
@@ -105,7 +105,7 @@ TEST(Segmentation, FailuresHaveDistinctCodes) {
     segment_scene(wall, {});
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ExitCode::kNoPlane) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlane) << e.what();
   }
   // An empty table: a plane with nothing on it.
   const auto g = test::generate({}, {}, 2);
@@ -113,7 +113,7 @@ TEST(Segmentation, FailuresHaveDistinctCodes) {
     segment_scene(g.cloud, {});
     ADD_FAILURE();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ExitCode::kNoObject) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kNoObject) << e.what();
   }
 }
 

@@ -2,9 +2,10 @@
 
 #include <random>
 
-#include "graspga/planner/collision_checker.hpp"
-#include "graspga/planner/evaluator.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/planner/problem/collision_checker.hpp"
+#include "graspga/planner/problem/evaluator.hpp"
+#include "graspga/planner/plan/params.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 #include "test_support.hpp"
 
 namespace graspga {
@@ -211,6 +212,69 @@ TEST(Evaluator, GenesPlaceTheApproachFrame) {
   EXPECT_NEAR(g[0], 10.0, 1e-9);  // millimetres
   EXPECT_GE(g[3], 0.0);
   EXPECT_LE(g[3], M_PI);
+}
+
+}  // namespace
+}  // namespace graspga
+
+namespace graspga {
+namespace {
+
+/// Random poses and openings of each bundled hand around a box and a cylinder on the table:
+/// how many the distance grid passes (no link sample within the clearance) and FCL rejects.
+struct GridVersusFcl {
+  int passed = 0, rejected = 0;
+};
+GridVersusFcl grid_versus_fcl(double clearance_m, std::vector<std::string>* where) {
+  std::mt19937_64 rng(2024);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const TriangleMesh box = scenegen::make_box(0.06f, 0.08f, 0.1f);
+  const TriangleMesh cylinder = make_revolution({{0, 0}, {0.035f, 0}, {0.035f, 0.12f}, {0, 0.12f}}, 48);
+  GridVersusFcl out;
+  for (const std::string name : {"barrett", "human", "parallel"}) {
+    const HandModel hand = load_hand(bundled(name));
+    for (const TriangleMesh* mesh : {&box, &cylinder}) {
+      const ObjectGeometry obj = make_object_geometry(sample_surface(*mesh, 3000, 1), *mesh);
+      const SearchSpace space = SearchSpace::scaled_to_object(hand, obj.extent_O_m);
+      QualityParams qp;
+      qp.collision_clearance_m = clearance_m;
+      const Evaluator ev(hand, obj, space, qp);
+      const CollisionChecker fcl(hand, *mesh);
+      EvalWorkspace ws = ev.make_workspace();
+      const GeneBounds& b = space.bounds();
+      std::vector<double> genes(b.size());
+      int passed = 0;
+      for (int i = 0; i < 1500; ++i) {
+        for (std::size_t k = 0; k < b.size(); ++k) genes[k] = uniform(b.lower[k], b.upper[k]);
+        if (ev.evaluate(genes.data(), ws).collides) continue;
+        ++passed;
+        const CollisionReport r = fcl.check(ws.hand);
+        if (r.object || r.table) {
+          ++out.rejected;
+          if (where) where->push_back(name + " " + (r.object ? "object " : "table ") + (r.links.empty() ? "" : r.links[0]));
+        }
+      }
+      EXPECT_GT(passed, 50) << name << ": too few collision-free samples to say anything";
+      out.passed += passed;
+    }
+  }
+  return out;
+}
+
+TEST(Collision, WhatTheGridPassesAtThePlannersClearanceFclPassesToo) {
+  // The grid tests link surface samples, so a pose can slip through between samples. It is
+  // rare, and rarer with the planner's clearance; that is why every reported pregrasp is
+  // checked by FCL (select_pregrasps; PregraspSelection::rejected_by_fcl). Measured: 1 of 2381
+  // grid-free poses rejected by FCL at 3 mm (the gripper's palm on the box), 12 of 2492 at 1 mm.
+  std::vector<std::string> where;
+  const GridVersusFcl planner = grid_versus_fcl(ProblemParams{}.clearance_m, &where);
+  EXPECT_LE(planner.rejected, planner.passed / 1000) << planner.rejected << " of " << planner.passed << ", first: "
+                                                     << (where.empty() ? "" : where[0]);
+  const GridVersusFcl bare = grid_versus_fcl(kGridClearanceM, nullptr);
+  RecordProperty("free_at_3mm", planner.passed);
+  RecordProperty("fcl_rejected_at_1mm", bare.rejected);
+  RecordProperty("free_at_1mm", bare.passed);
+  EXPECT_LT(bare.rejected, bare.passed / 100) << bare.rejected << " of " << bare.passed;
 }
 
 }  // namespace

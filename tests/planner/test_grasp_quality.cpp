@@ -5,13 +5,13 @@
 #include <random>
 #include <tuple>
 
-#include "graspga/planner/grasp_quality.hpp"
-#include "graspga/planner/kinematics.hpp"
-#include "graspga/planner/pipeline.hpp"
-#include "graspga/planner/pregrasp.hpp"
-#include "graspga/planner/grasp_objective.hpp"
-#include "graspga/planner/potential_quality.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/planner/grasp/execution.hpp"
+#include "graspga/planner/hand/kinematics.hpp"
+#include "graspga/planner/plan/planner.hpp"
+#include "graspga/planner/grasp/pregrasp.hpp"
+#include "graspga/planner/search/grasp_objective.hpp"
+#include "graspga/planner/problem/potential_quality.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 namespace graspga {
 namespace {
@@ -28,6 +28,13 @@ struct GripperAndBox {
   static TriangleMesh shifted(TriangleMesh m, const Eigen::Vector3f& t) {
     m.transform(Eigen::Isometry3f(Eigen::Translation3f(t)));
     return m;
+  }
+  /// The same as a planning problem (the paper's space, the grid's clearance).
+  GraspProblem problem() const {
+    ProblemParams p;
+    p.space = SpaceKind::kPaper;
+    p.clearance_m = kGridClearanceM;
+    return GraspProblem(hand, obj, p);
   }
   HandModel hand;
   TriangleMesh box;
@@ -481,15 +488,16 @@ TEST(Execution, StandoffIsClearAndTheApproachComesBackToTheObject) {
 
 /// A small plan of the gripper and box scene, every grasp reported, neither refined nor
 /// escalated.
-PlanRequest small_unrefined_plan() {
-  PlanRequest req;
-  req.stop.max_evaluations = 4000;
-  req.restarts = 1;
-  req.epsilon_candidates = 10;
-  req.top = 10;
-  req.seed = 3;
-  req.refine_candidates = 0;
-  req.escalate_below = 0;
+PlannerParams small_unrefined_plan() {
+  PlannerParams req;
+  req.search.evaluations = 4000;
+  req.search.restarts = 1;
+  req.search.seed = 3;
+  req.search.threads = 1;
+  req.selection.candidates = 10;
+  req.selection.top = 10;
+  req.refinement.candidates = 0;
+  req.escalation.below = 0;
   return req;
 }
 
@@ -500,13 +508,14 @@ std::tuple<bool, bool, double> holding_key(const PlannedGrasp& g) {
 
 TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
   const GripperAndBox scene;
-  PlanRequest req = small_unrefined_plan();
-  const PlanOutcome plain = plan_grasps(scene.ev, req);
-  req.refine_candidates = 4;
-  req.refine_steps = 15;
-  const PlanOutcome refined = plan_grasps(scene.ev, req);
-  req.threads = 2;
-  const PlanOutcome refined2 = plan_grasps(scene.ev, req);
+  const GraspProblem problem = scene.problem();
+  PlannerParams req = small_unrefined_plan();
+  const PlanResult plain = plan(problem, req);
+  req.refinement.candidates = 4;
+  req.refinement.steps = 15;
+  const PlanResult refined = plan(problem, req);
+  req.search.threads = 2;
+  const PlanResult refined2 = plan(problem, req);
   ASSERT_FALSE(plain.grasps.empty());
   ASSERT_EQ(refined.grasps.size(), plain.grasps.size());
   // The same search; the climbs only accept grasps that come closer to holding.
@@ -522,21 +531,22 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
 
 TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
   const GripperAndBox scene;
-  PlanRequest req = small_unrefined_plan();
-  req.refine_candidates = 2;
-  req.refine_steps = 5;
-  const PlanOutcome refined = plan_grasps(scene.ev, req);
+  const GraspProblem problem = scene.problem();
+  PlannerParams req = small_unrefined_plan();
+  req.refinement.candidates = 2;
+  req.refinement.steps = 5;
+  const PlanResult refined = plan(problem, req);
   ASSERT_FALSE(refined.grasps.empty());
   EXPECT_FALSE(refined.escalated);
   const double eps = refined.grasps[0].quality.epsilon;
   // Below the threshold: the escalation runs, the top grasp is at least as good, and the
   // result does not depend on the thread count.
-  req.escalate_below = eps + 1.0;
-  req.escalate_candidates = 6;
-  req.escalate_steps = 10;
-  const PlanOutcome escalated = plan_grasps(scene.ev, req);
-  req.threads = 2;
-  const PlanOutcome escalated2 = plan_grasps(scene.ev, req);
+  req.escalation.below = eps + 1.0;
+  req.escalation.candidates = 6;
+  req.escalation.steps = 10;
+  const PlanResult escalated = plan(problem, req);
+  req.search.threads = 2;
+  const PlanResult escalated2 = plan(problem, req);
   EXPECT_TRUE(escalated.escalated);
   EXPECT_GE(holding_key(escalated.grasps[0]), holding_key(refined.grasps[0]));
   int accepted = 0, before = 0;
@@ -548,9 +558,9 @@ TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
     EXPECT_EQ(escalated.grasps[i].pregrasp.genes, escalated2.grasps[i].pregrasp.genes) << i;
   // A top grasp that holds at or above the threshold: nothing more is done.
   ASSERT_TRUE(refined.grasps[0].holds());
-  req.threads = 1;
-  req.escalate_below = eps;
-  const PlanOutcome same = plan_grasps(scene.ev, req);
+  req.search.threads = 1;
+  req.escalation.below = eps;
+  const PlanResult same = plan(problem, req);
   EXPECT_FALSE(same.escalated);
   EXPECT_EQ(same.grasps[0].pregrasp.genes, refined.grasps[0].pregrasp.genes);
 }

@@ -3,10 +3,10 @@
 #include <fstream>
 #include <regex>
 
-#include "graspga/perception/errors.hpp"
-#include "graspga/planner/hand_check.hpp"
-#include "graspga/planner/hand_model.hpp"
-#include "graspga/planner/kinematics.hpp"
+#include "graspga/core/error.hpp"
+#include "graspga/planner/hand/hand_check.hpp"
+#include "graspga/planner/hand/hand_model.hpp"
+#include "graspga/planner/hand/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace graspga {
@@ -55,7 +55,7 @@ void expect_load_error(const std::string& path, const std::string& needle) {
     load_hand(path);
     ADD_FAILURE() << "loaded " << path;
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ExitCode::kBadInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "graspga/planner/evaluator.hpp"
-#include "graspga/planner/grasp_objective.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/planner/problem/evaluator.hpp"
+#include "graspga/planner/search/grasp_objective.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -56,7 +56,7 @@ TEST(HotPath, EvaluateDoesNotAllocate) {
       GraspObjective objective(ev, 1);
       Termination stop;
       stop.max_evaluations = 5000;
-      const OptimizerResult r = make_optimizer("ga", GaParams{})->run(objective, stop, 3);
+      const OptimizerResult r = make_optimizer(OptimizerKind::kGa, GaParams{})->run(objective, stop, 3);
       for (const auto& c : r.best_list) all.push_back(c.genes);
     }
     const long before = g_allocations.load();

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <map>
 
 #include "graspga/perception/segmentation.hpp"
-#include "graspga/planner/ga_operators.hpp"
-#include "graspga/planner/grasp_objective.hpp"
-#include "graspga/planner/optimizer.hpp"
+#include "graspga/planner/search/ga_operators.hpp"
+#include "graspga/planner/search/grasp_objective.hpp"
+#include "graspga/planner/search/optimizer.hpp"
 #include "test_support.hpp"
 
 namespace graspga {
@@ -238,6 +239,69 @@ TEST(Optimizers, BestListKeepsDistinctCollisionFreeCandidates) {
   ASSERT_EQ(list.items().size(), 3u);
   EXPECT_DOUBLE_EQ(list.items()[0].fitness, 4);
 }
+
+}  // namespace
+}  // namespace graspga
+
+namespace graspga {
+namespace {
+
+/// One battery over every optimiser (as OMPL runs one over its planners): the same seed
+/// gives the same run for any thread count, each termination condition stops the run and
+/// is reported, and the evaluations are counted as spent.
+class OptimizerBattery : public ::testing::TestWithParam<OptimizerKind> {};
+
+TEST_P(OptimizerBattery, DeterministicForAnyThreadCount) {
+  Termination stop;
+  stop.max_evaluations = 3000;
+  std::vector<OptimizerResult> runs;
+  for (int threads : {1, 2}) {
+    GraspObjective obj(*glass().ev, threads);
+    runs.push_back(make_optimizer(GetParam())->run(obj, stop, 5));
+  }
+  EXPECT_EQ(runs[0].best.genes, runs[1].best.genes);
+  EXPECT_EQ(runs[0].best.fitness, runs[1].best.fitness);
+  ASSERT_EQ(runs[0].best_list.size(), runs[1].best_list.size());
+  for (std::size_t i = 0; i < runs[0].best_list.size(); ++i) EXPECT_EQ(runs[0].best_list[i].genes, runs[1].best_list[i].genes);
+  GraspObjective obj(*glass().ev, 1);
+  EXPECT_NE(make_optimizer(GetParam())->run(obj, stop, 6).best.genes, runs[0].best.genes) << "the seed is used";
+}
+
+TEST_P(OptimizerBattery, EachTerminationStopsTheRunAndIsReported) {
+  TestFunction f(8, true);
+  Termination by_evals;
+  by_evals.max_evaluations = 5000;
+  const OptimizerResult e = make_optimizer(GetParam())->run(f, by_evals, 3);
+  EXPECT_EQ(e.status, OptimizerStatus::kEvaluations);
+  EXPECT_LE(e.evaluations, by_evals.max_evaluations);
+  EXPECT_GT(e.evaluations, by_evals.max_evaluations - 200) << "the budget is spent";
+  ASSERT_FALSE(e.history.empty());
+  EXPECT_EQ(e.history.back().evaluations, e.evaluations) << "the history accounts for every evaluation";
+  for (std::size_t k = 1; k < e.history.size(); ++k) {
+    EXPECT_GT(e.history[k].evaluations, e.history[k - 1].evaluations);
+    EXPECT_LE(e.history[k].best_so_far, e.history[k - 1].best_so_far);
+  }
+  EXPECT_EQ(e.best.fitness, e.history.back().best_so_far);
+  Termination by_gens;
+  by_gens.max_generations = 20;
+  const OptimizerResult g = make_optimizer(GetParam())->run(f, by_gens, 3);
+  EXPECT_EQ(g.status, OptimizerStatus::kGenerations);
+  EXPECT_EQ(g.generations, 20);
+  Termination by_time;
+  by_time.max_seconds = 0.05;
+  const auto t0 = std::chrono::steady_clock::now();
+  const OptimizerResult t = make_optimizer(GetParam())->run(f, by_time, 3);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(t.status, OptimizerStatus::kTime);
+  EXPECT_LT(s, 2.0);
+  EXPECT_THROW(make_optimizer(GetParam())->run(f, Termination{}, 1), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllOptimizers, OptimizerBattery,
+                         ::testing::Values(OptimizerKind::kGa, OptimizerKind::kRandom),
+                         [](const ::testing::TestParamInfo<OptimizerKind>& i) {
+                           return std::string(i.param == OptimizerKind::kGa ? "ga" : i.param == OptimizerKind::kRandom ? "random" : "sa");
+                         });
 
 }  // namespace
 }  // namespace graspga

@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "graspga/reconstruction/mesh.hpp"
-#include "graspga/scenegen/scenegen.hpp"
+#include "graspga/core/mesh.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 #include "test_support.hpp"
 
 namespace graspga {

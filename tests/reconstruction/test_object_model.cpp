@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "graspga/perception/errors.hpp"
+#include "graspga/core/error.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/reconstruction/object_model.hpp"
 #include "test_support.hpp"

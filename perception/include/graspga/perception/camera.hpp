@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "graspga/perception/cloud.hpp"
-#include "graspga/perception/image.hpp"
+#include "graspga/core/cloud.hpp"
+#include "graspga/core/image.hpp"
 
 namespace graspga {
 

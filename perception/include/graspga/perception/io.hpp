@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "graspga/perception/cloud.hpp"
-#include "graspga/perception/image.hpp"
+#include "graspga/core/cloud.hpp"
+#include "graspga/core/image.hpp"
 
 namespace graspga {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "graspga/perception/camera.hpp"
-#include "graspga/perception/image.hpp"
+#include "graspga/core/image.hpp"
 
 namespace graspga {
 

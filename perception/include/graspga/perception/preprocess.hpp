@@ -4,7 +4,7 @@
 /// statistical outlier removal. Distances in metres, camera optical frame.
 #include <Eigen/Core>
 
-#include "graspga/perception/cloud.hpp"
+#include "graspga/core/cloud.hpp"
 
 namespace graspga {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "graspga/perception/cloud.hpp"
+#include "graspga/core/cloud.hpp"
 #include "graspga/perception/preprocess.hpp"
 
 namespace graspga {

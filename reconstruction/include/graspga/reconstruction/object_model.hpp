@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "graspga/perception/segmentation.hpp"
-#include "graspga/reconstruction/mesh.hpp"
+#include "graspga/core/mesh.hpp"
 
 namespace graspga {
 

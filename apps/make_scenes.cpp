@@ -1,0 +1,50 @@
+// graspga-make-scenes: writes the synthetic sample scenes (see docs/data.md).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "exit_codes.hpp"
+#include "graspga/core/error.hpp"
+#include "graspga/evaluation/scenegen.hpp"
+
+int main(int argc, char** argv) {
+  using namespace graspga;
+  CLI::App app{"graspga-make-scenes: render synthetic table-top scenes with ground truth (depth.png, rgb.png,\n"
+               "camera_info.yaml, labels.png, cloud.pcd, object_K.obj, scene.json) into OUT/NAME/."};
+  std::string out;
+  std::vector<std::string> objects{"glass", "saucer", "toothpaste", "bottle"};
+  int views = 1;
+  std::uint64_t seed = 1;
+  bool no_pcd = false, mixed = false;
+  double distance = 0.8, elevation = 45.0;
+  app.add_option("--out", out, "output folder (created)")->required();
+  app.add_option("--objects", objects, "objects, one scene each (glass saucer toothpaste bottle)")->delimiter(',');
+  app.add_option("--views", views, "camera views per object (azimuth and elevation vary with the seed)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--seed", seed, "random seed (noise, view jitter)");
+  app.add_option("--distance", distance, "camera distance to the object, metres")->capture_default_str();
+  app.add_option("--elevation", elevation, "camera elevation above the table, degrees")->capture_default_str();
+  app.add_flag("--mixed", mixed, "also write a scene with the four paper objects side by side ('mixed')");
+  app.add_flag("--no-pcd", no_pcd, "do not write cloud.pcd");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    auto one = [&](const std::vector<std::string>& names, const std::string& tag, int view) {
+      const auto vp = scenegen::sample_view(seed, view, distance, elevation);
+      auto spec = scenegen::make_tabletop_scene(names, vp, scenegen::scene_seed(seed, view));
+      auto r = scenegen::render(spec);
+      std::ostringstream dir;
+      dir << out << "/" << tag;
+      if (views > 1) dir << "_v" << view;
+      scenegen::write_scene(dir.str(), spec, r, !no_pcd);
+      std::cout << "wrote " << dir.str() << "\n";
+    };
+    for (const auto& name : objects)
+      for (int v = 0; v < views; ++v) one({name}, name, v);
+    if (mixed)
+      for (int v = 0; v < views; ++v) one(scenegen::sample_object_names(), "mixed", v);
+  } catch (const Error& e) {
+    std::cerr << "graspga-make-scenes: " << e.what() << "\n";
+    return graspga::app::exit_code(e.kind());
+  }
+  return 0;
+}

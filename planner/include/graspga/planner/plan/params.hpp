@@ -1,0 +1,251 @@
+#pragma once
+/// @file
+/// The planner's parameters, one struct per stage, each the single source of its defaults
+/// (chosen with `graspga evaluate`, docs/planner.md). `visit(v, params)` walks a struct's
+/// fields with their names, units and meaning; the CLI options, `--config`, `--print-config`
+/// and the parameter echo in grasps.json are all bound by it (apps/param_binding.hpp), as
+/// Drake's Serialize(Archive*) does. A visitor implements:
+///   v.value(name, field, help, lo, hi)     a number or count (bounds inclusive)
+///   v.length(name, field_m, help, lo, hi)  metres, shown in millimetres where people type it
+///   v.choice(name, field, help)            an enum, by the names of enum_names<E>()
+///   v.group(name, substruct)               a nested struct (visit(v, substruct))
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "graspga/core/error.hpp"
+#include "graspga/planner/grasp/wrench_quality.hpp"
+#include "graspga/planner/search/grasp_objective.hpp"
+#include "graspga/planner/search/optimizer.hpp"
+
+namespace graspga {
+
+enum class SpaceKind {
+  kPaper,  ///< SearchSpace::paper (Table I ranges)
+  kAuto,   ///< SearchSpace::scaled_to_object
+};
+enum class RankBy {
+  kQ,        ///< the paper's pregrasp quality
+  kEpsilon,  ///< the executed grasp's epsilon on the model (then Q)
+};
+
+/// Each enum's names, in the order shown in help texts.
+template <class E>
+const std::vector<std::pair<std::string, E>>& enum_names();
+template <> const std::vector<std::pair<std::string, OptimizerKind>>& enum_names<OptimizerKind>();
+template <> const std::vector<std::pair<std::string, ObjectiveKind>>& enum_names<ObjectiveKind>();
+template <> const std::vector<std::pair<std::string, SpaceKind>>& enum_names<SpaceKind>();
+template <> const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>();
+
+/// The name of an enum value ("ga", "closure", ...).
+template <class E>
+std::string enum_name(E value) {
+  for (const auto& [name, v] : enum_names<E>())
+    if (v == value) return name;
+  return "?";
+}
+/// "a, b or c": the names of an enum, for messages.
+template <class E>
+std::string enum_choices() {
+  std::string s;
+  const auto& names = enum_names<E>();
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].first;
+  return s;
+}
+/// @throws Error(kUsage) naming `what` (an option) and the choices.
+template <class E>
+E parse_enum(const std::string& name, const std::string& what) {
+  for (const auto& [n, v] : enum_names<E>())
+    if (n == name) return v;
+  throw Error(ErrorKind::kUsage, what + " expects " + enum_choices<E>() + ", got '" + name + "'");
+}
+
+/// The planning problem built from an object model and a hand (GraspProblem).
+struct ProblemParams {
+  SpaceKind space = SpaceKind::kAuto;
+  /// Distance the hand keeps from the object model and the table while searching and
+  /// closing. It absorbs the distance grid's error (about 1 mm, kGridClearanceM) and some of
+  /// the model's.
+  double clearance_m = 0.003;
+};
+
+/// The search: which optimiser minimises what, with what budget.
+struct SearchParams {
+  /// The default evaluation budget (about 1 s end to end; docs/cli.md).
+  static constexpr std::int64_t kDefaultEvaluations = 100000;
+  OptimizerKind optimizer = OptimizerKind::kGa;
+  ObjectiveParams objective{ObjectiveKind::kClosure};
+  GaParams ga;
+  /// Budget: 0 evaluations and 0 generations mean kDefaultEvaluations.
+  std::int64_t evaluations = 0;
+  std::int64_t generations = 0;  ///< one generation = population + 2 evaluations
+  double seconds = 0;            ///< makes results machine-dependent
+  /// Independent runs of the optimiser that share the budget (each gets 1/restarts of the
+  /// evaluations, generations and seconds; run k > 0 is seeded from seed and k); their best
+  /// lists are pooled. More runs: more distinct grasp families among the candidates.
+  int restarts = 4;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< evaluation threads; 0: all cores
+
+  /// The budget as the optimisers take it (the default where none is set).
+  Termination termination() const;
+  /// The number of threads: `threads`, or the machine's cores for 0.
+  int thread_count() const;
+};
+
+/// From the search's candidates to FCL-verified pregrasps.
+struct SelectionParams {
+  std::size_t top = 5;     ///< distinct grasps reported
+  double max_q_mm = 100.0; ///< no pregrasp whose Q exceeds this (the hand is not at the object)
+  /// With epsilon ranking: distinct candidates executed and scored (the search keeps as
+  /// many in its best list).
+  std::size_t candidates = 40;
+};
+
+/// Executing each pregrasp: 0 standoff closes the hand where the search left it (the paper's
+/// auto-grasp); > 0 backs it off by this much along its approach direction (make_standoff,
+/// keeping `start_clearance_m` from the model) and executes the grasp from there (a guarded
+/// approach of up to standoff + `approach_extra_m`, then closing).
+struct ExecutionParams {
+  double standoff_m = 0.02;
+  double start_clearance_m = 0.005;
+  double approach_extra_m = 0.03;
+};
+
+/// How the reported grasps are ordered, and the wrench space that scores them.
+struct RankingParams {
+  RankBy by = RankBy::kEpsilon;
+  WrenchQualityParams wrench;
+};
+
+/// With epsilon ranking: the best `candidates` executed grasps (after the first ranking)
+/// are refined by a hill climb of `steps` steps each: the genes perturbed (normal, `sigma` x
+/// each gene's range), the pregrasp FCL-checked and executed like the others, kept when it
+/// comes closer to holding on the model (holds, then a clear start, then epsilon, or for
+/// grasps that do not hold yet their closure bound, PlannedGrasp::closure_bound). 0: off.
+struct RefinementParams {
+  std::size_t candidates = 8;
+  int steps = 20;
+  double sigma = 0.01;
+};
+
+/// With epsilon ranking: when after the refinement the best grasp does not hold on the
+/// model, or holds with an epsilon below `below`, the planner tries harder: the best
+/// `candidates` grasps each climb `steps` more steps (those already refined go on from
+/// where they were). A weak grasp on the model rarely holds on the real object; this costs
+/// time only where it is needed. 0: off.
+struct EscalationParams {
+  double below = 0.05;
+  std::size_t candidates = 40;
+  int steps = 80;
+};
+
+/// Everything `plan` takes, by stage. PlannerParams{} is the default planner;
+/// PlannerParams::paper() the paper's.
+struct PlannerParams {
+  ProblemParams problem;
+  SearchParams search;
+  SelectionParams selection;
+  ExecutionParams execution;
+  RankingParams ranking;
+  RefinementParams refinement;
+  EscalationParams escalation;
+
+  /// The paper's planner as a whole: its Q minimised by one GA run in Table I's space with
+  /// a 1 mm clearance, pregrasps closed where the search left them and ranked by Q; no
+  /// refinement, no escalation.
+  static PlannerParams paper();
+  /// @throws Error(kUsage) naming the parameter for a value out of its range.
+  void validate() const;
+};
+
+// ---- the fields, with their names (the CLI's long option names) and meaning ----
+
+template <class V>
+void visit(V& v, ProblemParams& p) {
+  v.choice("space", p.space, "search space: paper (Table I ranges, mm) or auto (scaled to the object)");
+  v.length("clearance", p.clearance_m, "distance the hand keeps from the object model and the table while searching "
+           "and closing, mm (absorbs the distance grid's error)", 0.0, 0.05);
+}
+
+template <class V>
+void visit(V& v, SearchParams& p) {
+  v.choice("planner", p.optimizer, "optimiser: ga (the paper's), random, sa (simulated annealing)");
+  v.choice("objective", p.objective.kind, "what the search minimises: q (the paper's Q), opposition (Q + a penalty on "
+           "one-sided contacts) or closure (Q - a reward for near contacts whose potential wrench space holds the "
+           "object); docs/planner.md");
+  v.value("closure-weight", p.objective.closure_weight_mm, "objective closure: mm of Q that one unit of potential "
+          "epsilon is worth", 0.0, 1e4);
+  v.value("opposition-weight", p.objective.opposition_weight_mm, "objective opposition: mm of Q per unit of imbalance",
+          0.0, 1e4);
+  v.value("evaluations", p.evaluations, "evaluation budget (0 with no --generations: the default, " +
+          std::to_string(SearchParams::kDefaultEvaluations) + ")", std::int64_t{0}, std::int64_t{1} << 40);
+  v.value("generations", p.generations, "generation budget (one generation = n + 2 evaluations; 0: not set)",
+          std::int64_t{0}, std::int64_t{1} << 40);
+  v.value("time-limit", p.seconds, "stop the search after this many seconds (0: none; makes results "
+          "machine-dependent)", 0.0, 1e7);
+  v.value("restarts", p.restarts, "independent optimiser runs sharing the budget, their candidates pooled", 1, 64);
+  v.value("seed", p.seed, "random seed: the same seed gives the same result for any --threads", std::uint64_t{0},
+          ~std::uint64_t{0});
+  v.value("threads", p.threads, "evaluation threads (0 = all cores)", 0, 1024);
+  v.value("population", p.ga.population, "GA population n, even (the population holds n + 2)", 2, 1000000);
+  v.value("pc", p.ga.p_crossover, "GA crossover probability", 0.0, 1.0);
+  v.value("pm", p.ga.p_mutation, "GA mutation probability per gene", 0.0, 1.0);
+}
+
+template <class V>
+void visit(V& v, SelectionParams& p) {
+  v.value("top", p.top, "number of distinct grasps to report", std::size_t{1}, std::size_t{100});
+  v.value("max-q", p.max_q_mm, "report no pregrasp whose Q exceeds this, mm (the hand is not at the object)", 0.0, 1e6);
+  v.value("candidates", p.candidates, "with --rank-by epsilon: distinct candidates executed and scored",
+          std::size_t{1}, std::size_t{1000});
+}
+
+template <class V>
+void visit(V& v, ExecutionParams& p) {
+  v.length("standoff", p.standoff_m, "each pregrasp starts this far back along its approach direction and its grasp "
+           "is executed from there (guarded approach, then closing), mm; 0: closed where the search left it (the "
+           "paper)", 0.0, 0.2);
+  v.length("start-clearance", p.start_clearance_m, "the start of an execution keeps this far from the model, mm",
+           0.0, 0.05);
+  v.length("approach-extra", p.approach_extra_m, "the guarded approach may go this much further than the standoff, mm",
+           0.0, 0.2);
+}
+
+template <class V>
+void visit(V& v, RankingParams& p) {
+  v.choice("rank-by", p.by, "order of the reported grasps: q (the paper's pregrasp quality) or epsilon (of the "
+           "executed grasp, closed on the model)");
+  v.value("friction", p.wrench.friction, "friction coefficient of the closed grasp's wrench space", 0.0, 10.0);
+  v.value("cone-edges", p.wrench.cone_edges, "edges of each contact's linearised friction cone", 3, 64);
+}
+
+template <class V>
+void visit(V& v, RefinementParams& p) {
+  v.value("refine", p.candidates, "with epsilon ranking: refine the best N executed grasps by a hill climb on the "
+          "model (perturbed, executed again, kept when closer to holding); 0: off", std::size_t{0}, std::size_t{1000});
+  v.value("refine-steps", p.steps, "steps of each refinement hill climb", 0, 10000);
+  v.value("refine-sigma", p.sigma, "refinement step: standard deviation as a fraction of each gene's range", 0.0, 1.0);
+}
+
+template <class V>
+void visit(V& v, EscalationParams& p) {
+  v.value("escalate-below", p.below, "with epsilon ranking: when the best grasp does not hold on the model, or holds "
+          "with an epsilon below this, refine more grasps for longer (--escalate, --escalate-steps); 0: off", 0.0, 10.0);
+  v.value("escalate", p.candidates, "escalation: the best N grasps climb further", std::size_t{0}, std::size_t{1000});
+  v.value("escalate-steps", p.steps, "escalation: steps of each climb", 0, 10000);
+}
+
+template <class V>
+void visit(V& v, PlannerParams& p) {
+  v.group("problem", p.problem);
+  v.group("search", p.search);
+  v.group("selection", p.selection);
+  v.group("execution", p.execution);
+  v.group("ranking", p.ranking);
+  v.group("refinement", p.refinement);
+  v.group("escalation", p.escalation);
+}
+
+}  // namespace graspga

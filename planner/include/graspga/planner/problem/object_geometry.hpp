@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The object as the planner sees it: points and mesh in the object frame O (table plane
+/// z = 0) with the closest-point and signed-distance grids built from them.
+#include <Eigen/Core>
+#include <vector>
+
+#include "graspga/core/mesh.hpp"
+#include "graspga/planner/problem/object_fields.hpp"
+#include "graspga/reconstruction/object_model.hpp"
+
+namespace graspga {
+
+struct ObjectGeometryParams {
+  float closest_point_cell_m = 0.003f;
+  float closest_point_margin_m = 0.12f;
+  float sdf_cell_m = 0.003f;
+  float sdf_margin_m = 0.03f;
+};
+
+/// The object in its frame O (table plane z = 0), with the grids built from it. Inferred
+/// (completed) points and the whole mesh count: they are obstacles too.
+struct ObjectGeometry {
+  std::vector<Eigen::Vector3f> points_O;
+  TriangleMesh mesh_O;
+  ClosestPointGrid closest;
+  SignedDistanceGrid sdf;
+  Eigen::Vector3d extent_O_m{0, 0, 0};
+  double radius_m = 0;
+  Eigen::Vector3d centre_O{0, 0, 0};  ///< centroid of the points
+};
+
+ObjectGeometry make_object_geometry(const ObjectModel& model, const ObjectGeometryParams& params = {});
+/// For synthetic tests: points and mesh already in O.
+ObjectGeometry make_object_geometry(const std::vector<Eigen::Vector3f>& points_O, const TriangleMesh& mesh_O,
+                                    const ObjectGeometryParams& params = {});
+
+}  // namespace graspga

@@ -1,0 +1,144 @@
+#include "graspga/planner/grasp/wrench_quality.hpp"
+
+#include "graspga/planner/problem/potential_quality.hpp"
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace graspga {
+
+namespace {
+
+/// The wrenches of unit normal forces on each contact's linearised friction cone, 6 values
+/// each (force, then torque over the radius), one after the other.
+std::vector<double> cone_wrenches(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre,
+                                  double radius, const WrenchQualityParams& p) {
+  std::vector<double> w;
+  w.reserve(contacts.size() * static_cast<std::size_t>(p.cone_edges) * 6);
+  for (const auto& c : contacts) {
+    const Eigen::Vector3d n = -c.n_O.normalized();  // the force pushes into the object
+    Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const Eigen::Vector3d r = c.p_O - centre;
+    for (int k = 0; k < p.cone_edges; ++k) {
+      const double a = 2 * M_PI * k / p.cone_edges;
+      const Eigen::Vector3d f = n + p.friction * (std::cos(a) * t1 + std::sin(a) * t2);
+      const Eigen::Vector3d tau = r.cross(f) / std::max(radius, 1e-9);
+      for (int i = 0; i < 3; ++i) w.push_back(f[i]);
+      for (int i = 0; i < 3; ++i) w.push_back(tau[i]);
+    }
+  }
+  return w;
+}
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+}  // namespace
+
+double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre, double radius,
+                           const WrenchQualityParams& p, double stop_at, const Vector6d* hint) {
+  const std::vector<double> flat = cone_wrenches(contacts, centre, radius, p);
+  const Eigen::Index m = static_cast<Eigen::Index>(flat.size() / 6);
+  if (m == 0) return -1.0;
+  const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> W(flat.data(), 6, m);
+  auto support = [&](const Vector6d& u) { return (u.transpose() * W).maxCoeff(); };
+  double best = std::numeric_limits<double>::infinity();
+  // Projected gradient descent of a smoothed maximum (log-sum-exp, sharpened in stages) on
+  // the unit sphere from u; best becomes the exact support function at the best point
+  // visited. Returns true as soon as best <= stop_at.
+  Eigen::VectorXd e(m);
+  auto descend = [&](Vector6d u) {
+    double step = 0.1;
+    for (double beta : {20.0, 80.0, 320.0}) {
+      auto smooth = [&](const Vector6d& v, Vector6d* grad) {
+        const Eigen::VectorXd proj = (v.transpose() * W).transpose();
+        const double top = proj.maxCoeff();
+        e = (beta * (proj.array() - top)).exp();
+        const double sum = e.sum();
+        if (grad) *grad = W * e / sum;
+        return top + std::log(sum) / beta;
+      };
+      for (int it = 0; it < 15; ++it) {
+        Vector6d g;
+        const double f = smooth(u, &g);
+        g -= g.dot(u) * u;  // tangent to the sphere
+        if (g.norm() < 1e-12) break;
+        bool moved = false;
+        for (int tries = 0; tries < 6 && !moved; ++tries) {
+          const Vector6d v = (u - step * g).normalized();
+          if (smooth(v, nullptr) < f) {
+            u = v;
+            moved = true;
+            step *= 1.5;
+          } else {
+            step *= 0.3;
+          }
+        }
+        if (!moved) break;
+        best = std::min(best, support(u));
+        if (best <= stop_at) return true;
+      }
+    }
+    return false;
+  };
+  if (hint && hint->norm() > 0.5) {  // a similar grasp's weakest direction first
+    const Vector6d u = hint->normalized();
+    best = support(u);
+    if (best <= stop_at || descend(u)) return best;
+  }
+  std::vector<std::pair<double, Vector6d>> starts;
+  for (const Vector6d& u : wrench_directions()) starts.emplace_back(support(u), u);
+  std::sort(starts.begin(), starts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  best = std::min(best, starts.front().first);
+  if (best <= stop_at) return best;
+  for (std::size_t s = 0; s < std::min<std::size_t>(3, starts.size()); ++s)
+    if (descend(starts[s].second)) break;
+  return best;
+}
+
+WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre, double radius,
+                             const WrenchQualityParams& p) {
+  WrenchQuality q;
+  std::vector<double> w = cone_wrenches(contacts, centre, radius, p);
+  q.wrenches = static_cast<int>(w.size() / 6);
+  if (q.wrenches < 7) return q;  // a 6D hull needs at least 7 points
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  FILE* devnull = std::fopen("/dev/null", "w");
+  qh_zero(qh, devnull);
+  char options[] = "qhull Qt FA";
+  const int rc = qh_new_qhull(qh, 6, q.wrenches, w.data(), False, options, nullptr, devnull);
+  if (rc == 0) {
+    double eps = std::numeric_limits<double>::infinity(), beyond = 0;
+    bool inside = true;
+    facetT* facet;
+    const facetT* nearest = nullptr;
+    FORALLfacets {
+      if (facet->offset >= 0) inside = false;  // the origin is on or beyond this facet
+      if (-facet->offset < eps) {
+        eps = -facet->offset;
+        nearest = facet;
+      }
+      beyond = std::max(beyond, facet->offset);
+    }
+    q.volume = qh->totvol;
+    q.force_closure = inside && eps > 1e-9;
+    q.epsilon = q.force_closure ? eps : 0.0;
+    q.margin = q.force_closure ? eps : -beyond;
+    if (q.force_closure && nearest)
+      for (int i = 0; i < 6; ++i) q.weakest_direction[i] = nearest->normal[i];
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (devnull) std::fclose(devnull);
+  return q;
+}
+
+}  // namespace graspga

@@ -1,0 +1,282 @@
+#include "graspga/planner/plan/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <random>
+#include <thread>
+#include <tuple>
+
+#include "graspga/planner/problem/collision_checker.hpp"
+
+namespace graspga {
+
+namespace {
+
+/// The seed of run k of a restarted search: run 0 keeps the user's seed, the others a
+/// splitmix64 mix of (seed, k).
+std::uint64_t run_seed(std::uint64_t seed, int k) {
+  if (k == 0) return seed;
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+/// The torque scale of the wrench spaces: the object's radius (at least 1 mm).
+double torque_radius(const Evaluator& ev) { return std::max(ev.object().radius_m, 1e-3); }
+
+/// A pregrasp executed as a robot would: from its start (backed off by the standoff), a
+/// guarded approach, then closing; or, with no standoff, closed where it is. Not scored yet.
+PlannedGrasp execute_pregrasp(const Evaluator& ev, const ExecutionParams& ex, Pregrasp&& p) {
+  PlannedGrasp g;
+  if (ex.standoff_m > 0) {
+    g.start = make_standoff(ev, p.X_OB, p.dofs, ex.standoff_m, ex.start_clearance_m);
+    g.approach_max_m = g.start.distance_m + ex.approach_extra_m;
+    g.closed = execute_grasp(ev, g.start.X_OB, g.start.dofs, g.start.approach_O, g.approach_max_m);
+  } else {
+    g.start.X_OB = p.X_OB;
+    g.start.dofs = p.dofs;
+    g.start.clear = true;
+    g.closed = close_hand(ev, p.X_OB, p.dofs);
+  }
+  g.pregrasp = std::move(p);
+  return g;
+}
+
+/// PlannedGrasp::closure_bound of a closed grasp; the search stops once it is at most stop_at.
+double closure_bound(const Evaluator& ev, const WrenchQualityParams& wrench, const ClosedGrasp& closed,
+                     double stop_at = -std::numeric_limits<double>::infinity(),
+                     const Eigen::Matrix<double, 6, 1>* hint = nullptr) {
+  return epsilon_upper_bound(closed.contacts, ev.object().centre_O, torque_radius(ev), wrench, stop_at, hint);
+}
+
+/// The executed grasp's wrench space, from its hull (qhull, 5-45 ms).
+void build_wrench_hull(const Evaluator& ev, const WrenchQualityParams& wrench, PlannedGrasp& g) {
+  g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, torque_radius(ev), wrench);
+  g.wrench_hull = true;
+}
+
+/// The executed grasp's score, given its closure bound: FCL on the closed hand, and its
+/// wrench space. The hull is built only for a closed hand that is collision-free and whose
+/// bound leaves force closure possible: the others do not hold whatever their epsilon, which
+/// is all that the ranking and the refinement need (the grasps reported get their hull at
+/// the end).
+void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const WrenchQualityParams& wrench, double bound,
+                 PlannedGrasp& g) {
+  g.closed_collision_free = !fcl.check(g.closed.state).any();
+  g.closure_bound = bound;
+  if (g.closed_collision_free && g.closure_bound > 0) {
+    build_wrench_hull(ev, wrench, g);
+  } else {
+    g.quality = WrenchQuality{};
+    g.quality.wrenches = static_cast<int>(g.closed.contacts.size()) * wrench.cone_edges;
+    g.wrench_hull = false;
+  }
+}
+
+/// The epsilon ranking: grasps that hold on the model first; among them those whose start
+/// is clear of the model (a wrong model is less likely to be hit on the way), then by
+/// epsilon (ties: by Q, in plan_grasps).
+std::tuple<bool, bool, double> ranking_key(const PlannedGrasp& g) {
+  return {g.holds(), g.start.clear, g.closed_collision_free ? g.quality.epsilon : -1.0};
+}
+
+/// How close an executed grasp is to holding, for the refinement's hill climb: the ranking
+/// key, except that grasps that do not hold are told apart by their closure bound (negative
+/// when a direction was found with every wrench behind it) where the ranking has 0, and -10
+/// for a closed hand that collides. For grasps that hold the two agree.
+std::tuple<bool, bool, double> closeness(const PlannedGrasp& g) {
+  if (!g.closed_collision_free) return {false, g.start.clear, -10.0};
+  return {g.holds(), g.start.clear, g.holds() ? g.quality.epsilon : g.closure_bound};
+}
+
+/// What the stages after the search share: the problem, its objective (for the genes'
+/// repair) and the params.
+struct Stages {
+  const Evaluator& ev;
+  const CollisionChecker& fcl;
+  const GraspObjective& objective;
+  const PlannerParams& params;
+  int threads;
+};
+
+/// The refinement (and the escalation): each of the first `count` grasps climbs `steps`
+/// steps with its own random stream (stream_base + its rank), so the result does not depend
+/// on the thread count.
+void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::size_t count, int steps,
+                     int stream_base) {
+  const Evaluator& ev = st.ev;
+  const WrenchQualityParams& wrench = st.params.ranking.wrench;
+  const GeneBounds& b = st.objective.bounds();
+  const std::size_t n = std::min(grasps.size(), count);
+  auto climb = [&](std::size_t i, EvalWorkspace& ws) {
+    std::mt19937_64 rng(run_seed(st.params.search.seed, stream_base + static_cast<int>(i)));
+    std::normal_distribution<double> normal(0.0, 1.0);
+    PlannedGrasp& best = grasps[i];
+    auto best_key = closeness(best);
+    for (int step = 0; step < steps; ++step) {
+      std::vector<double> genes = best.pregrasp.genes;
+      for (std::size_t k = 0; k < genes.size(); ++k)
+        genes[k] += st.params.refinement.sigma * (b.upper[k] - b.lower[k]) * normal(rng);
+      st.objective.repair(genes.data());
+      Pregrasp p;
+      if (make_pregrasp(ev, st.fcl, ws, genes, st.params.selection.max_q_mm, p) != PregraspCheck::kOk) continue;
+      PlannedGrasp g = execute_pregrasp(ev, st.params.execution, std::move(p));
+      // While the best holds, only a grasp that holds can win: with a clearer start (epsilon
+      // above 0), or with as clear a one and a larger epsilon. The closure bound is an upper
+      // bound of epsilon, so a grasp whose bound cannot pass that is not scored (its search
+      // stops there), and the search starts from the best's weakest direction: a step is a
+      // small change of the best, so it is usually about as weak there. Both only skip hulls
+      // of steps that cannot win; the result is the same. While the best does not hold, the
+      // bound's value itself ranks the steps, so it is computed in full and without a hint.
+      double must_beat = -std::numeric_limits<double>::infinity();
+      const Eigen::Matrix<double, 6, 1>* hint = nullptr;
+      if (std::get<0>(best_key)) {
+        if (std::get<1>(best_key) && !g.start.clear) continue;
+        must_beat = g.start.clear == std::get<1>(best_key) ? std::get<2>(best_key) : 0.0;
+        hint = &best.quality.weakest_direction;
+      }
+      const double bound = closure_bound(ev, wrench, g.closed, must_beat, hint);
+      if (bound <= must_beat) continue;
+      score_grasp(ev, st.fcl, wrench, bound, g);
+      const auto key = closeness(g);
+      if (key > best_key) {
+        g.refined_steps = best.refined_steps + 1;
+        best = std::move(g);
+        best_key = key;
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, st.threads)));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      EvalWorkspace ws = ev.make_workspace();
+      for (std::size_t i = t; i < n; i += threads) climb(i, ws);
+    });
+  EvalWorkspace ws = ev.make_workspace();
+  for (std::size_t i = 0; i < n; i += threads) climb(i, ws);
+  for (auto& th : pool) th.join();
+}
+
+/// The search: `restarts` runs of the optimiser sharing the budget; the candidates of all
+/// runs, round robin (so that every run's best are examined).
+std::vector<Candidate> search(GraspObjective& objective, const SearchParams& sp, bool rank_by_epsilon,
+                              std::size_t candidates, const ProgressCallback& report, OptimizerResult& out) {
+  GaParams ga = sp.ga;
+  if (rank_by_epsilon) ga.best_list_size = std::max(ga.best_list_size, candidates);
+  const int runs = std::max(1, sp.restarts);
+  const Termination stop = sp.termination();
+  Termination part = stop;
+  part.max_evaluations = stop.max_evaluations / runs;
+  part.max_generations = stop.max_generations / runs;
+  part.max_seconds = stop.max_seconds / runs;
+  std::vector<std::vector<Candidate>> per_run;  // each run's best, then its best list
+  for (int k = 0; k < runs; ++k) {
+    const std::int64_t offset = out.evaluations, gen_offset = out.generations;
+    ProgressCallback progress;
+    if (report)
+      progress = [&, offset, gen_offset](const HistoryRow& row) {
+        HistoryRow r = row;
+        r.evaluations += offset;
+        r.generation += gen_offset;
+        report(r);
+      };
+    OptimizerResult r = make_optimizer(sp.optimizer, ga)->run(objective, part, run_seed(sp.seed, k), progress);
+    for (auto& h : r.history) {
+      h.evaluations += offset;
+      h.generation += gen_offset;
+      out.history.push_back(h);
+    }
+    if (k == 0 || r.best.fitness < out.best.fitness) out.best = r.best;
+    per_run.push_back(r.best_list);
+    per_run.back().insert(per_run.back().begin(), r.best);
+    out.evaluations += r.evaluations;
+    out.generations += r.generations;
+    out.seconds += r.seconds;
+    out.status = r.status;
+    out.planner = r.planner;
+  }
+  std::vector<Candidate> pooled;
+  for (std::size_t i = 0;; ++i) {
+    bool any = false;
+    for (const auto& list : per_run)
+      if (i < list.size()) {
+        pooled.push_back(list[i]);
+        any = true;
+      }
+    if (!any) break;
+  }
+  out.best_list = pooled;
+  return pooled;
+}
+
+}  // namespace
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kNoPregrasp: return "no_pregrasp";
+    case PlanStatus::kRankedByQ: return "ranked_by_q";
+    case PlanStatus::kNoneHold: return "none_hold";
+    case PlanStatus::kWeak: return "weak";
+    case PlanStatus::kHolds: return "holds";
+  }
+  return "?";
+}
+
+void diagnose(const GraspProblem& problem, const PlannerParams& params, PlanResult& result);  // diagnosis.cpp
+
+PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const ProgressCallback& progress) {
+  using Clock = std::chrono::steady_clock;
+  params.validate();
+  const Evaluator& ev = problem.evaluator();
+  const CollisionChecker& fcl = problem.collision_checker();
+  const bool by_epsilon = params.ranking.by == RankBy::kEpsilon;
+  const WrenchQualityParams& wrench = params.ranking.wrench;
+  const SelectionParams& sel = params.selection;
+  PlanResult out;
+  out.threads = params.search.thread_count();
+  const auto t0 = Clock::now();
+  GraspObjective objective(ev, out.threads, params.search.objective);
+  SearchParams sp = params.search;
+  sp.threads = out.threads;
+  const std::vector<Candidate> candidates = search(objective, sp, by_epsilon, sel.candidates, progress, out.search);
+  const auto t1 = Clock::now();
+  const std::size_t examine = by_epsilon ? std::max<std::size_t>(sel.top, sel.candidates) : sel.top;
+  out.selection = select_pregrasps(ev, fcl, candidates, examine, sel.max_q_mm, std::max(1, sp.restarts) == 1);
+  for (auto& p : out.selection.pregrasps) {
+    PlannedGrasp& g = out.grasps.emplace_back(execute_pregrasp(ev, params.execution, std::move(p)));
+    score_grasp(ev, fcl, wrench, closure_bound(ev, wrench, g.closed), g);
+  }
+  out.selection.pregrasps.clear();  // moved into grasps
+  if (by_epsilon) {
+    const Stages st{ev, fcl, objective, params, out.threads};
+    auto by_key = [](const PlannedGrasp& a, const PlannedGrasp& b) {
+      const auto ka = ranking_key(a), kb = ranking_key(b);
+      return ka != kb ? ka > kb : a.pregrasp.q_mm < b.pregrasp.q_mm;
+    };
+    std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    const RefinementParams& rf = params.refinement;
+    if (rf.candidates > 0 && rf.steps > 0) {
+      refine_executed(st, out.grasps, rf.candidates, rf.steps, 1000);
+      std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    }
+    const EscalationParams& es = params.escalation;
+    if (es.below > 0 && es.candidates > 0 && es.steps > 0 && !out.grasps.empty() &&
+        (!out.grasps.front().holds() || out.grasps.front().quality.epsilon < es.below)) {
+      out.escalated = true;
+      refine_executed(st, out.grasps, es.candidates, es.steps, 2000);
+      std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
+    }
+  }
+  if (out.grasps.size() > sel.top) out.grasps.resize(sel.top);
+  for (auto& g : out.grasps)  // the reported grasps' wrench spaces in full (volume, margin)
+    if (!g.wrench_hull) build_wrench_hull(ev, wrench, g);
+  out.search_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  diagnose(problem, params, out);
+  out.finish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  return out;
+}
+
+}  // namespace graspga

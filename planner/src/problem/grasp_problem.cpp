@@ -1,0 +1,30 @@
+#include "graspga/planner/problem/grasp_problem.hpp"
+
+namespace graspga {
+
+namespace {
+
+QualityParams quality_params(const ProblemParams& p) {
+  QualityParams q;
+  q.collision_clearance_m = p.clearance_m;
+  return q;
+}
+
+}  // namespace
+
+SearchSpace make_search_space(SpaceKind kind, const HandModel& hand, const Eigen::Vector3d& extent_O_m) {
+  return kind == SpaceKind::kAuto ? SearchSpace::scaled_to_object(hand, extent_O_m) : SearchSpace::paper(hand);
+}
+
+GraspProblem::GraspProblem(HandModel hand, ObjectGeometry object, const ProblemParams& params)
+    : params_(params),
+      hand_(std::move(hand)),
+      object_(std::move(object)),
+      space_(make_search_space(params.space, hand_, object_.extent_O_m)),
+      evaluator_(hand_, object_, space_, quality_params(params)),
+      fcl_(hand_, object_.mesh_O) {}
+
+GraspProblem::GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params)
+    : GraspProblem(std::move(hand), make_object_geometry(model), params) {}
+
+}  // namespace graspga

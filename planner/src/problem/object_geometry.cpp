@@ -1,0 +1,36 @@
+#include "graspga/planner/problem/object_geometry.hpp"
+
+#include <algorithm>
+
+namespace graspga {
+
+ObjectGeometry make_object_geometry(const std::vector<Eigen::Vector3f>& points_O, const TriangleMesh& mesh_O,
+                                    const ObjectGeometryParams& p) {
+  ObjectGeometry g;
+  g.points_O = points_O;
+  g.mesh_O = mesh_O;
+  g.closest = ClosestPointGrid(points_O, p.closest_point_margin_m, p.closest_point_cell_m);
+  g.sdf = SignedDistanceGrid(mesh_O, p.sdf_margin_m, p.sdf_cell_m);
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo, c = Eigen::Vector3f::Zero();
+  for (const auto& q : points_O) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+    c += q;
+  }
+  if (!points_O.empty()) c /= static_cast<float>(points_O.size());
+  g.extent_O_m = (hi - lo).cast<double>().cwiseMax(0.0);
+  for (const auto& q : points_O) g.radius_m = std::max(g.radius_m, static_cast<double>((q - c).norm()));
+  g.centre_O = c.cast<double>();
+  return g;
+}
+
+ObjectGeometry make_object_geometry(const ObjectModel& m, const ObjectGeometryParams& p) {
+  const Eigen::Isometry3f X_OC = m.X_CO.inverse();
+  TriangleMesh mesh = m.mesh_C;
+  mesh.transform(X_OC);
+  ObjectGeometry g = make_object_geometry(m.points_O(), mesh, p);
+  g.extent_O_m = m.extent_O.cast<double>();
+  return g;
+}
+
+}  // namespace graspga
