@@ -298,7 +298,7 @@ TEST_P(OptimizerBattery, EachTerminationStopsTheRunAndIsReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllOptimizers, OptimizerBattery,
-                         ::testing::Values(OptimizerKind::kGa, OptimizerKind::kRandom),
+                         ::testing::Values(OptimizerKind::kGa, OptimizerKind::kRandom, OptimizerKind::kSa),
                          [](const ::testing::TestParamInfo<OptimizerKind>& i) {
                            return std::string(i.param == OptimizerKind::kGa ? "ga" : i.param == OptimizerKind::kRandom ? "random" : "sa");
                          });

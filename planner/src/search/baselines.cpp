@@ -92,7 +92,8 @@ class SimulatedAnnealing final : public Optimizer {
         batch.clear();
         if (rec.done()) break;
       }
-      if (rec.remaining_evaluations() <= 0) {
+      // The batch holds the evaluations not recorded yet: stop when they use up the budget.
+      if (rec.remaining_evaluations() <= static_cast<std::int64_t>(batch.size())) {
         if (!batch.empty()) rec.record(batch.data(), batch.size(), evaluations, best.fitness);
         rec.done();
         break;
