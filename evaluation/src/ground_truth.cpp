@@ -14,12 +14,14 @@ Eigen::Isometry3d table_frame(const Eigen::Vector4d& plane_O) {
 
 GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpace& space, const PlannedGrasp& p,
                                          const TriangleMesh& mesh_O, const Eigen::Vector4d& table_O,
-                                         const WrenchQualityParams& wrench) {
+                                         const WrenchQualityParams& wrench, double clearance_m) {
   const Eigen::Isometry3d X_TO = table_frame(table_O);
   TriangleMesh mesh_T = mesh_O;
   mesh_T.transform(X_TO.cast<float>());
   const ObjectGeometry truth = make_object_geometry(sample_surface(mesh_T, 6000, 5), mesh_T);
-  const Evaluator ev(hand, truth, space);
+  QualityParams qp;
+  qp.collision_clearance_m = clearance_m;
+  const Evaluator ev(hand, truth, space, qp);
   GroundTruthVerdict v;
   HandState st = make_state(hand);
   const Eigen::Isometry3d X_TB = X_TO * p.start.X_OB;
