@@ -179,7 +179,7 @@ json grasps_json(const PlanRun& run) {
   j["table_plane_C"] = {plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d};
   j["pregrasps"] = json::array();
   for (std::size_t rank = 0; rank < r.grasps.size(); ++rank)
-    j["pregrasps"].push_back(grasp_json(hand, X_CO, r.grasps[rank], rank, run.params.ranking.wrench.friction));
+    j["pregrasps"].push_back(grasp_json(hand, X_CO, r.grasps[rank], rank, run.params.problem.friction));
   j["verification"] = {{"candidates_examined", r.selection.candidates}, {"rejected_by_fcl", r.selection.rejected_by_fcl},
                        {"rejected_by_max_q", r.selection.rejected_by_q}, {"max_q_mm", run.params.selection.max_q_mm}};
   if (!r.diagnosis.empty()) j["diagnosis"] = r.diagnosis;

@@ -124,7 +124,8 @@ BenchmarkConfig parse_benchmark_config(const std::string& spec, const PlannerPar
     k.params.search.seed = common.search.seed;
     k.params.search.threads = common.search.threads;
     k.params.selection.top = common.selection.top;
-    k.params.ranking.wrench = common.ranking.wrench;
+    k.params.problem.friction = common.problem.friction;
+    k.params.ranking.cone_edges = common.ranking.cone_edges;
     return k;
   }
   const auto colon = spec.find(':');
@@ -234,7 +235,7 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
                 extras.potential = true;
                 row.potential_epsilon = problem.evaluator().evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
                 auto judge = [&](const PlannedGrasp& g) {
-                  return judge_on_ground_truth(hand, problem.space(), g, judged_mesh, judged_table, params.ranking.wrench);
+                  return judge_on_ground_truth(hand, problem.space(), g, judged_mesh, judged_table, params.wrench());
                 };
                 v = judge(best);
                 bool reachable = false;

@@ -510,6 +510,7 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
   const GripperAndBox scene;
   const GraspProblem problem = scene.problem();
   PlannerParams req = small_unrefined_plan();
+  req.problem = problem.params();
   const PlanResult plain = plan(problem, req);
   req.refinement.candidates = 4;
   req.refinement.steps = 15;
@@ -533,6 +534,7 @@ TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
   const GripperAndBox scene;
   const GraspProblem problem = scene.problem();
   PlannerParams req = small_unrefined_plan();
+  req.problem = problem.params();
   req.refinement.candidates = 2;
   req.refinement.steps = 5;
   const PlanResult refined = plan(problem, req);

@@ -133,6 +133,30 @@ TEST(Plan, NoPregraspComesWithItsReasons) {
   }
 }
 
+TEST(Plan, OneFrictionForTheSearchAndTheWrenchSpace) {
+  // --friction used to reach only the closed grasp's wrench space; the search's potential
+  // wrench space kept 1.0.
+  const Perceived3 glass = perceive_file(sample_path("glass"));
+  PlannerParams params;
+  params.problem.friction = 0.4;
+  params.search.evaluations = 8000;
+  params.search.threads = 2;
+  const GraspProblem problem(hand("barrett"), glass.model, params.problem);
+  EXPECT_EQ(problem.evaluator().params().potential_friction, 0.4);
+  EXPECT_EQ(params.wrench().friction, 0.4);
+  const PlanResult r = plan(problem, params);
+  ASSERT_FALSE(r.grasps.empty());
+  // The reported epsilon is that of a 0.4 friction cone.
+  const PlannedGrasp& g = r.grasps[0];
+  const double radius = std::max(problem.object().radius_m, 1e-3);
+  const WrenchQuality q = wrench_quality(g.closed.contacts, problem.object().centre_O, radius, {0.4, 8});
+  EXPECT_EQ(q.force_closure, g.quality.force_closure);
+  EXPECT_DOUBLE_EQ(q.epsilon, g.quality.epsilon);
+  // plan() refuses params whose problem part is not the problem's.
+  params.problem.friction = 1.0;
+  EXPECT_THROW(plan(problem, params), std::invalid_argument);
+}
+
 TEST(Plan, RealMugRecording) {
   const std::string path = test::pcl_data() + "/table_scene_mug_stereo_textured.pcd";
   GRASPGA_REQUIRE_FILE(path);

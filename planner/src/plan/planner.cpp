@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <stdexcept>
 #include <random>
 #include <thread>
 #include <tuple>
@@ -107,7 +108,7 @@ struct Stages {
 void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::size_t count, int steps,
                      int stream_base) {
   const Evaluator& ev = st.ev;
-  const WrenchQualityParams& wrench = st.params.ranking.wrench;
+  const WrenchQualityParams wrench = st.params.wrench();
   const GeneBounds& b = st.objective.bounds();
   const std::size_t n = std::min(grasps.size(), count);
   auto climb = [&](std::size_t i, EvalWorkspace& ws) {
@@ -230,10 +231,12 @@ void diagnose(const GraspProblem& problem, const PlannerParams& params, PlanResu
 PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const ProgressCallback& progress) {
   using Clock = std::chrono::steady_clock;
   params.validate();
+  if (!(params.problem == problem.params()))
+    throw std::invalid_argument("plan: params.problem is not what the GraspProblem was built with");
   const Evaluator& ev = problem.evaluator();
   const CollisionChecker& fcl = problem.collision_checker();
   const bool by_epsilon = params.ranking.by == RankBy::kEpsilon;
-  const WrenchQualityParams& wrench = params.ranking.wrench;
+  const WrenchQualityParams wrench = params.wrench();
   const SelectionParams& sel = params.selection;
   PlanResult out;
   out.threads = params.search.thread_count();

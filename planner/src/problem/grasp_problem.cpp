@@ -7,6 +7,7 @@ namespace {
 QualityParams quality_params(const ProblemParams& p) {
   QualityParams q;
   q.collision_clearance_m = p.clearance_m;
+  q.potential_friction = p.friction;
   return q;
 }
 

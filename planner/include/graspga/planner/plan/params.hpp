@@ -68,6 +68,12 @@ struct ProblemParams {
   /// closing. It absorbs the distance grid's error (about 1 mm, kGridClearanceM) and some of
   /// the model's.
   double clearance_m = 0.003;
+  /// Coulomb coefficient between the hand and the object: of the search's potential wrench
+  /// space (objective closure) and of the closed grasp's wrench space alike.
+  double friction = 1.0;
+  bool operator==(const ProblemParams& o) const {
+    return space == o.space && clearance_m == o.clearance_m && friction == o.friction;
+  }
 };
 
 /// The search: which optimiser minimises what, with what budget.
@@ -113,10 +119,11 @@ struct ExecutionParams {
   double approach_extra_m = 0.03;
 };
 
-/// How the reported grasps are ordered, and the wrench space that scores them.
+/// How the reported grasps are ordered, and the wrench space that scores them (its friction
+/// is the problem's, ProblemParams::friction).
 struct RankingParams {
   RankBy by = RankBy::kEpsilon;
-  WrenchQualityParams wrench;
+  int cone_edges = WrenchQualityParams{}.cone_edges;
 };
 
 /// With epsilon ranking: the best `candidates` executed grasps (after the first ranking)
@@ -156,6 +163,9 @@ struct PlannerParams {
   /// a 1 mm clearance, pregrasps closed where the search left them and ranked by Q; no
   /// refinement, no escalation.
   static PlannerParams paper();
+  /// The wrench space that scores the executed grasps: the problem's friction, the
+  /// ranking's cone.
+  WrenchQualityParams wrench() const { return {problem.friction, ranking.cone_edges}; }
   /// @throws Error(kUsage) naming the parameter for a value out of its range.
   void validate() const;
 };
@@ -167,6 +177,8 @@ void visit(V& v, ProblemParams& p) {
   v.choice("space", p.space, "search space: paper (Table I ranges, mm) or auto (scaled to the object)");
   v.length("clearance", p.clearance_m, "distance the hand keeps from the object model and the table while searching "
            "and closing, mm (absorbs the distance grid's error)", 0.0, 0.05);
+  v.value("friction", p.friction, "friction coefficient between hand and object: of the search's potential wrench "
+          "space and of the closed grasp's", 0.0, 10.0);
 }
 
 template <class V>
@@ -217,8 +229,7 @@ template <class V>
 void visit(V& v, RankingParams& p) {
   v.choice("rank-by", p.by, "order of the reported grasps: q (the paper's pregrasp quality) or epsilon (of the "
            "executed grasp, closed on the model)");
-  v.value("friction", p.wrench.friction, "friction coefficient of the closed grasp's wrench space", 0.0, 10.0);
-  v.value("cone-edges", p.wrench.cone_edges, "edges of each contact's linearised friction cone", 3, 64);
+  v.value("cone-edges", p.cone_edges, "edges of each contact's linearised friction cone", 3, 64);
 }
 
 template <class V>

@@ -57,7 +57,9 @@ struct PlanResult {
 };
 
 /// Plans grasps of the problem's object. The same params (seed included) give the same
-/// result for any thread count. @throws Error(kUsage) for params out of range.
+/// result for any thread count. `params.problem` must be what `problem` was built with.
+/// @throws Error(kUsage) for params out of range; std::invalid_argument when params.problem
+/// is not the problem's.
 PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const ProgressCallback& progress = {});
 
 /// Largest distance between two virtual contacts with the hand open (closing DOFs at their
