@@ -4,10 +4,10 @@
 #include <chrono>
 #include <limits>
 #include <stdexcept>
-#include <random>
 #include <thread>
 #include <tuple>
 
+#include "graspga/core/random.hpp"
 #include "graspga/planner/problem/collision_checker.hpp"
 
 namespace graspga {
@@ -112,8 +112,8 @@ void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::s
   const GeneBounds& b = st.objective.bounds();
   const std::size_t n = std::min(grasps.size(), count);
   auto climb = [&](std::size_t i, EvalWorkspace& ws) {
-    std::mt19937_64 rng(run_seed(st.params.search.seed, stream_base + static_cast<int>(i)));
-    std::normal_distribution<double> normal(0.0, 1.0);
+    Rng rng(run_seed(st.params.search.seed, stream_base + static_cast<int>(i)));
+    PolarNormal normal;  // portable (core/random.hpp)
     PlannedGrasp& best = grasps[i];
     auto best_key = closeness(best);
     for (int step = 0; step < steps; ++step) {
@@ -217,11 +217,16 @@ std::vector<Candidate> search(GraspObjective& objective, const SearchParams& sp,
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kNoPregrasp: return "no_pregrasp";
-    case PlanStatus::kRankedByQ: return "ranked_by_q";
-    case PlanStatus::kNoneHold: return "none_hold";
-    case PlanStatus::kWeak: return "weak";
-    case PlanStatus::kHolds: return "holds";
+    case PlanStatus::kNoPregrasp:
+      return "no_pregrasp";
+    case PlanStatus::kRankedByQ:
+      return "ranked_by_q";
+    case PlanStatus::kNoneHold:
+      return "none_hold";
+    case PlanStatus::kWeak:
+      return "weak";
+    case PlanStatus::kHolds:
+      return "holds";
   }
   return "?";
 }

@@ -26,10 +26,14 @@ double Objective::distance(const double* a, const double* b) const {
 
 const char* to_string(OptimizerStatus s) {
   switch (s) {
-    case OptimizerStatus::kEvaluations: return "evaluation budget reached";
-    case OptimizerStatus::kGenerations: return "generation limit reached";
-    case OptimizerStatus::kTime: return "time limit reached";
-    case OptimizerStatus::kConverged: return "converged";
+    case OptimizerStatus::kEvaluations:
+      return "evaluation budget reached";
+    case OptimizerStatus::kGenerations:
+      return "generation limit reached";
+    case OptimizerStatus::kTime:
+      return "time limit reached";
+    case OptimizerStatus::kConverged:
+      return "converged";
   }
   return "?";
 }
@@ -44,7 +48,8 @@ bool BestList::offer(const Candidate& c, const Objective& objective) {
     if (objective.distance(it.genes.data(), c.genes.data()) < min_distance_) {
       if (c.fitness >= it.fitness) return false;
       it = c;  // a better version of a kept pregrasp
-      std::stable_sort(items_.begin(), items_.end(), [](const Candidate& a, const Candidate& b) { return a.fitness < b.fitness; });
+      std::stable_sort(items_.begin(), items_.end(),
+                       [](const Candidate& a, const Candidate& b) { return a.fitness < b.fitness; });
       return true;
     }
   if (c.fitness >= worst()) return false;
@@ -56,13 +61,6 @@ bool BestList::offer(const Candidate& c, const Objective& objective) {
 }
 
 namespace ga {
-
-double normal(Rng& rng) {
-  double u1 = uniform01(rng);
-  while (u1 <= 0) u1 = uniform01(rng);
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
 
 std::vector<int> permutation(int n, Rng& rng) {
   std::vector<int> p(static_cast<std::size_t>(n));
@@ -112,9 +110,12 @@ void gaussian_mutation(double* g, const std::vector<double>& sigma, double pm, R
 
 std::unique_ptr<Optimizer> make_optimizer(OptimizerKind kind, const GaParams& ga, const SaParams& sa) {
   switch (kind) {
-    case OptimizerKind::kGa: return make_ga(ga);
-    case OptimizerKind::kRandom: return make_random_planner(ga.population + 2, ga.best_list_size);
-    case OptimizerKind::kSa: return make_simulated_annealing(sa);
+    case OptimizerKind::kGa:
+      return make_ga(ga);
+    case OptimizerKind::kRandom:
+      return make_random_planner(ga.population + 2, ga.best_list_size);
+    case OptimizerKind::kSa:
+      return make_simulated_annealing(sa);
   }
   return make_ga(ga);
 }

@@ -5,17 +5,16 @@
 #include <random>
 #include <vector>
 
+#include "graspga/core/random.hpp"
 #include "graspga/planner/problem/search_space.hpp"
 
 namespace graspga::ga {
 
-using Rng = std::mt19937_64;
-
-/// Uniform in [0, 1) from 53 random bits (the same on every platform).
-inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
-inline double uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
-/// Standard normal by Box-Muller (platform-independent, unlike std::normal_distribution).
-double normal(Rng& rng);
+// The project's portable random numbers (graspga/core/random.hpp).
+using graspga::normal;
+using graspga::Rng;
+using graspga::uniform;
+using graspga::uniform01;
 /// A uniform random value for each gene within its range (the GA's initial population, the
 /// random planner's samples, the annealer's start).
 inline void uniform_genes(const GeneBounds& b, Rng& rng, double* out) {
@@ -32,8 +31,8 @@ std::vector<int> tournament_without_replacement(const std::vector<double>& fitne
 
 /// Intermediate recombination (the paper's eq. 4): per gene, a, b ~ U[low, high],
 /// child1 = a p1 + (1 - a) p2, child2 = b p2 + (1 - b) p1. Children overwrite c1, c2.
-void intermediate_recombination(const double* p1, const double* p2, double* c1, double* c2, std::size_t n,
-                                double low, double high, Rng& rng);
+void intermediate_recombination(const double* p1, const double* p2, double* c1, double* c2, std::size_t n, double low,
+                                double high, Rng& rng);
 
 /// Gaussian mutation: each gene with probability pm gets N(0, sigma_i) added.
 void gaussian_mutation(double* genes, const std::vector<double>& sigma, double pm, Rng& rng);
