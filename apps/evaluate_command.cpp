@@ -12,19 +12,25 @@ namespace graspga::app {
 namespace fs = std::filesystem;
 
 void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
-  auto* cmd = app.add_subcommand("evaluate", "benchmark: plan on generated scenes from the partial view (the real "
-                                             "pipeline), then close the hand on the ground-truth mesh and check force "
-                                             "closure and collisions there");
+  auto* cmd = app.add_subcommand("evaluate",
+                                 "benchmark: plan on generated scenes from the partial view (the real "
+                                 "pipeline), then close the hand on the ground-truth mesh and check force "
+                                 "closure and collisions there");
   BenchmarkParams& b = o.benchmark;
   cmd->add_option("--hands", b.hands, "hands to evaluate")->delimiter(',')->capture_default_str();
-  cmd->add_option("--configs", o.configs, "configurations compared: 'paper' (the paper's planner as a whole: Q, one GA run, paper space, "
-                                       "1 mm clearance, closed where the search left it, ranked by Q) or OBJECTIVE:RANKING pairs "
-                                       "(objective q|opposition|closure, ranking q|epsilon) planned with the other options")
-      ->delimiter(',')->capture_default_str();
-  cmd->add_option("--objects", b.objects, "glass, saucer, toothpaste, bottle (generated) and mustard, gelatin (YCB meshes)")
-      ->delimiter(',')->capture_default_str();
-  cmd->add_option("--ycb", b.ycb_dir, "folder with the YCB meshes (mustard_bottle/, gelatin_box/); default: ../shared/data/ycb "
-                                      "beside the source tree when present");
+  cmd->add_option("--configs", o.configs,
+                  "configurations compared: 'paper' (the paper's planner as a whole: Q, one GA run, paper space, "
+                  "1 mm clearance, closed where the search left it, ranked by Q) or OBJECTIVE:RANKING pairs "
+                  "(objective q|opposition|closure, ranking q|epsilon) planned with the other options")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--objects", b.objects,
+                  "glass, saucer, toothpaste, bottle (generated) and mustard, gelatin (YCB meshes)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--ycb", b.ycb_dir,
+                  "folder with the YCB meshes (mustard_bottle/, gelatin_box/); default: ../shared/data/ycb "
+                  "beside the source tree when present");
   cmd->add_option("--poses", b.poses, "object poses (yaw) per object")->capture_default_str()->check(CLI::Range(1, 50));
   cmd->add_option("--views", b.views, "camera views per pose")->capture_default_str()->check(CLI::Range(1, 50));
   // The planner's options, less those each configuration sets (objective, ranking) and the
@@ -35,13 +41,16 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
       ->capture_default_str();
   cmd->add_option("--out", o.out, "output folder: results.csv and summary.md")->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "print only the summary");
-  cmd->add_flag("--oracle", b.oracle, "plan on the true mesh instead of the perceived model: what a perfect perception "
-                                      "would give (the gap to a normal run is what perception costs)");
-  cmd->add_flag("--all-candidates", b.all_candidates, "also judge every ranked candidate of each plan on the truth, not only "
-                                                    "the top one: OUT/candidates.csv (how well the model's ranking predicts the truth)");
-  cmd->add_flag("--pictures", o.pictures, "also write OUT/pictures/*.png per scene and configuration: the pregrasp and the "
-                                          "hand closed on the true object (orange), the true object (blue) and the model "
-                                          "(grey, left panel)");
+  cmd->add_flag("--oracle", b.oracle,
+                "plan on the true mesh instead of the perceived model: what a perfect perception "
+                "would give (the gap to a normal run is what perception costs)");
+  cmd->add_flag("--all-candidates", b.all_candidates,
+                "also judge every ranked candidate of each plan on the truth, not only "
+                "the top one: OUT/candidates.csv (how well the model's ranking predicts the truth)");
+  cmd->add_flag("--pictures", o.pictures,
+                "also write OUT/pictures/*.png per scene and configuration: the pregrasp and the "
+                "hand closed on the true object (orange), the true object (blue) and the model "
+                "(grey, left panel)");
 }
 
 int run_evaluate(EvaluateOptions& o) {

@@ -10,13 +10,20 @@ constexpr int kExitUsage = 2;     // a command-line parse error (CLI11)
 
 inline int exit_code(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kUsage: return 2;
-    case ErrorKind::kBadInput: return 3;
-    case ErrorKind::kEmptyCloud: return 4;
-    case ErrorKind::kNoPlane: return 5;
-    case ErrorKind::kNoObject: return 6;
-    case ErrorKind::kOutput: return 7;
-    case ErrorKind::kNoPregrasp: return 8;
+    case ErrorKind::kUsage:
+      return 2;
+    case ErrorKind::kBadInput:
+      return 3;
+    case ErrorKind::kEmptyCloud:
+      return 4;
+    case ErrorKind::kNoPlane:
+      return 5;
+    case ErrorKind::kNoObject:
+      return 6;
+    case ErrorKind::kOutput:
+      return 7;
+    case ErrorKind::kNoPregrasp:
+      return 8;
   }
   return kExitInternal;
 }

@@ -14,26 +14,29 @@
 namespace graspga::app {
 
 void add_hands_command(CLI::App& app, HandsOptions& o) {
-  auto* cmd = app.add_subcommand("hands", "list the hand models found (bundled and on GRASPGA_HAND_PATH), "
-                                          "or describe and check one");
+  auto* cmd = app.add_subcommand("hands",
+                                 "list the hand models found (bundled and on GRASPGA_HAND_PATH), "
+                                 "or describe and check one");
   cmd->add_option("HAND", o.hand, "a hand name (barrett, human, parallel, ...) or the path to a hand's sidecar .yaml");
-  cmd->add_flag("--check", o.check, "validate the hand: limits, contacts on link surfaces, self-collision at rest; "
-                                    "exit 3 if there are problems");
+  cmd->add_flag("--check", o.check,
+                "validate the hand: limits, contacts on link surfaces, self-collision at rest; "
+                "exit 3 if there are problems");
 }
 
 int run_hands(const HandsOptions& o) {
   if (o.hand.empty()) {
     std::cout << std::left << std::setw(12) << "name" << std::setw(6) << "DOF" << std::setw(13) << "eigengrasps"
-              << std::setw(10) << "contacts" << std::setw(8) << "links" << "file\n";
+              << std::setw(10) << "contacts" << std::setw(8) << "links"
+              << "file\n";
     for (const auto& path : list_hands()) {
       try {
         const HandModel h = load_hand(path);
         std::cout << std::left << std::setw(12) << h.name << std::setw(6) << h.dof_count() << std::setw(13)
-                  << h.eigengrasp_count() << std::setw(10) << h.contacts.size() << std::setw(8) << h.links.size() << path
-                  << "\n";
+                  << h.eigengrasp_count() << std::setw(10) << h.contacts.size() << std::setw(8) << h.links.size()
+                  << path << "\n";
       } catch (const Error& e) {
-        std::cout << std::left << std::setw(12) << std::filesystem::path(path).stem().string() << "(does not load: "
-                  << e.what() << ")\n";
+        std::cout << std::left << std::setw(12) << std::filesystem::path(path).stem().string()
+                  << "(does not load: " << e.what() << ")\n";
       }
     }
     std::cout << "search path:";

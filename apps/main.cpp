@@ -11,11 +11,12 @@
 
 int main(int argc, char** argv) {
   using namespace graspga;
-  CLI::App app{"graspga: a grasp planner driven by vision. A depth image or a PCD/PLY cloud goes in; the table is\n"
-               "removed, the object segmented and meshed; a genetic algorithm plans the pregrasp.\n"
-               "Units: metres and the camera optical frame at every interface.\n"
-               "Exit codes: 0 ok, 1 internal error, 2 bad usage, 3 bad input file, 4 empty cloud after filtering,\n"
-               "5 no table plane, 6 no object on the table, 7 cannot write output, 8 no collision-free pregrasp."};
+  CLI::App app{
+      "graspga: a grasp planner driven by vision. A depth image or a PCD/PLY cloud goes in; the table is\n"
+      "removed, the object segmented and meshed; a genetic algorithm plans the pregrasp.\n"
+      "Units: metres and the camera optical frame at every interface.\n"
+      "Exit codes: 0 ok, 1 internal error, 2 bad usage, 3 bad input file, 4 empty cloud after filtering,\n"
+      "5 no table plane, 6 no object on the table, 7 cannot write output, 8 no collision-free pregrasp."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "graspga 0.1.0");
   app::SegmentOptions seg;

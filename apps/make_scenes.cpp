@@ -9,8 +9,9 @@
 
 int main(int argc, char** argv) {
   using namespace graspga;
-  CLI::App app{"graspga-make-scenes: render synthetic table-top scenes with ground truth (depth.png, rgb.png,\n"
-               "camera_info.yaml, labels.png, cloud.pcd, object_K.obj, scene.json) into OUT/NAME/."};
+  CLI::App app{
+      "graspga-make-scenes: render synthetic table-top scenes with ground truth (depth.png, rgb.png,\n"
+      "camera_info.yaml, labels.png, cloud.pcd, object_K.obj, scene.json) into OUT/NAME/."};
   std::string out;
   std::vector<std::string> objects{"glass", "saucer", "toothpaste", "bottle"};
   int views = 1;

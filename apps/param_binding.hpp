@@ -35,7 +35,8 @@ class CliBinder {
   }
   void length(const char* name, double& x_m, const std::string& help, double lo_m, double hi_m) {
     if (skip_.count(name)) return;
-    cmd_.add_option_function<double>(std::string("--") + name, [&x_m](const double& mm) { x_m = 0.001 * mm; }, help)
+    cmd_.add_option_function<double>(
+            std::string("--") + name, [&x_m](const double& mm) { x_m = 0.001 * mm; }, help)
         ->default_str(show(1000.0 * x_m))
         ->check(CLI::Range(1000.0 * lo_m, 1000.0 * hi_m));
   }
@@ -46,7 +47,8 @@ class CliBinder {
     for (const auto& [n, v] : enum_names<E>()) names.push_back(n);
     const std::string option = std::string("--") + name;
     // The option keeps the name as given (so --print-config shows it); the field gets the value.
-    cmd_.add_option_function<std::string>(option, [&x, option](const std::string& s) { x = parse_enum<E>(s, option); }, help)
+    cmd_.add_option_function<std::string>(
+            option, [&x, option](const std::string& s) { x = parse_enum<E>(s, option); }, help)
         ->check(CLI::IsMember(names))
         ->default_str(enum_name(x));
   }

@@ -24,8 +24,9 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 void add_plan_command(CLI::App& app, PlanOptions& o) {
-  auto* cmd = app.add_subcommand("plan", "segment the scene, model the target object, and plan pregrasps and grasps; "
-                                         "write grasps.json, scene.ply, overlay.png and the convergence history");
+  auto* cmd = app.add_subcommand("plan",
+                                 "segment the scene, model the target object, and plan pregrasps and grasps; "
+                                 "write grasps.json, scene.ply, overlay.png and the convergence history");
   o.command = cmd;
   add_perception_options(*cmd, o.perception);
   cmd->add_option("--hand", o.hand, "hand: barrett, human, parallel, a name on GRASPGA_HAND_PATH, or a sidecar .yaml")
@@ -34,12 +35,14 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
   visit(binder, o.params);
   cmd->add_option("--out", o.out, "output folder (created)")->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "no progress bar, no summary");
-  cmd->add_flag("--paper", o.paper, "the paper's planner as a whole: --objective q --rank-by q --space paper --clearance 1 "
-                                    "--standoff 0 --restarts 1 --refine 0 --escalate-below 0 (options given explicitly, "
-                                    "or in --config, still win)");
+  cmd->add_flag("--paper", o.paper,
+                "the paper's planner as a whole: --objective q --rank-by q --space paper --clearance 1 "
+                "--standoff 0 --restarts 1 --refine 0 --escalate-below 0 (options given explicitly, "
+                "or in --config, still win)");
   cmd->add_flag("--print-config", o.print_config, "print the options in force with their units and exit");
-  cmd->add_option("--config", o.config, "YAML file with any of these options by long name (flags override it), "
-                                       "e.g. 'hand: human'");
+  cmd->add_option("--config", o.config,
+                  "YAML file with any of these options by long name (flags override it), "
+                  "e.g. 'hand: human'");
 }
 
 namespace {
@@ -50,7 +53,9 @@ json pose_json(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
   json m = json::array();
   for (int i = 0; i < 4; ++i) m.push_back(json::array({X(i, 0), X(i, 1), X(i, 2), X(i, 3)}));
-  return {{"position_m", vec3(X.translation())}, {"quaternion_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})}, {"matrix", m}};
+  return {{"position_m", vec3(X.translation())},
+          {"quaternion_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})},
+          {"matrix", m}};
 }
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
@@ -66,11 +71,13 @@ class ProgressBar {
     last_ = now;
     const double s = std::chrono::duration<double>(now - start_).count();
     const double rate = s > 0 ? static_cast<double>(row.evaluations) / s : 0;
-    const double frac = budget_ > 0 ? std::min(1.0, static_cast<double>(row.evaluations) / static_cast<double>(budget_)) : 0;
+    const double frac =
+        budget_ > 0 ? std::min(1.0, static_cast<double>(row.evaluations) / static_cast<double>(budget_)) : 0;
     const int bar = static_cast<int>(30 * frac);
     std::fprintf(stderr, "\r[%s%s] gen %lld  best %s%.2f mm  %.0fk eval/s  %.1f s left   ",
-                 std::string(static_cast<std::size_t>(bar), '#').c_str(), std::string(static_cast<std::size_t>(30 - bar), '.').c_str(),
-                 static_cast<long long>(row.generation), row.best_so_far >= 1000 ? "(colliding) " : "",
+                 std::string(static_cast<std::size_t>(bar), '#').c_str(),
+                 std::string(static_cast<std::size_t>(30 - bar), '.').c_str(), static_cast<long long>(row.generation),
+                 row.best_so_far >= 1000 ? "(colliding) " : "",
                  row.best_so_far >= 1000 ? row.best_so_far - 1000 : row.best_so_far, rate / 1000,
                  rate > 0 && budget_ > 0 ? static_cast<double>(budget_ - row.evaluations) / rate : 0.0);
     shown_ = true;
@@ -99,7 +106,8 @@ struct PlanRun {
 json grasp_json(const HandModel& hand, const Eigen::Isometry3d& X_CO, const PlannedGrasp& c, std::size_t rank,
                 double friction) {
   const Pregrasp& p = c.pregrasp;
-  json dofs = json::object(), joints = json::object(), cdofs = json::object(), cjoints = json::object(), sdofs = json::object();
+  json dofs = json::object(), joints = json::object(), cdofs = json::object(), cjoints = json::object(),
+       sdofs = json::object();
   for (int d = 0; d < hand.dof_count(); ++d) {
     dofs[hand.dofs[static_cast<std::size_t>(d)].name] = p.dofs[d];
     sdofs[hand.dofs[static_cast<std::size_t>(d)].name] = c.start.dofs[d];
@@ -113,7 +121,8 @@ json grasp_json(const HandModel& hand, const Eigen::Isometry3d& X_CO, const Plan
   json contacts = json::array();
   for (std::size_t i = 0; i < hand.contacts.size(); ++i)
     contacts.push_back({{"link", hand.links[static_cast<std::size_t>(hand.contacts[i].link)].name},
-                        {"distance_mm", p.contact_distance_mm[i]}, {"delta_mm", p.contact_delta_mm[i]}});
+                        {"distance_mm", p.contact_distance_mm[i]},
+                        {"delta_mm", p.contact_delta_mm[i]}});
   json amps = json::array();
   for (int e = 0; e < p.amplitudes.size(); ++e) amps.push_back(p.amplitudes[e]);
   return {{"rank", rank},
@@ -165,23 +174,34 @@ json grasps_json(const PlanRun& run) {
                  {"object", "object frame O: origin at the base centre on the table, z up along the table normal"},
                  {"hand", "the pose given is that of the hand's URDF base link"}};
   j["input"] = {{"path", spec.path}, {"intrinsics", spec.intrinsics_path}, {"points", input.cloud.size()}};
-  j["hand"] = {{"name", hand.name}, {"sidecar", hand.sidecar_path}, {"urdf", hand.urdf_path}, {"dofs", hand.dof_count()},
-               {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
+  j["hand"] = {
+      {"name", hand.name},        {"sidecar", hand.sidecar_path},           {"urdf", hand.urdf_path},
+      {"dofs", hand.dof_count()}, {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
   j["status"] = to_string(r.status);
   j["params"] = to_json(run.params);
-  j["planner"] = {{"name", r.search.planner}, {"threads", r.threads}, {"status", to_string(r.search.status)},
-                  {"evaluations", r.search.evaluations}, {"generations", r.search.generations}, {"escalated", r.escalated}};
+  j["planner"] = {{"name", r.search.planner},
+                  {"threads", r.threads},
+                  {"status", to_string(r.search.status)},
+                  {"evaluations", r.search.evaluations},
+                  {"generations", r.search.generations},
+                  {"escalated", r.escalated}};
   const ObjectGeometry& object = run.problem.object();
-  j["object"] = {{"id", run.perceived.target}, {"X_CO", pose_json(X_CO)}, {"extent_O_m", vec3(object.extent_O_m)},
-                 {"radius_m", object.radius_m}, {"points", run.model.points_C.size()},
-                 {"observed_points", run.model.observed_count()}, {"mesh_triangles", run.model.mesh_C.triangles.size()}};
+  j["object"] = {{"id", run.perceived.target},
+                 {"X_CO", pose_json(X_CO)},
+                 {"extent_O_m", vec3(object.extent_O_m)},
+                 {"radius_m", object.radius_m},
+                 {"points", run.model.points_C.size()},
+                 {"observed_points", run.model.observed_count()},
+                 {"mesh_triangles", run.model.mesh_C.triangles.size()}};
   const Plane& plane = run.perceived.scene.plane;
   j["table_plane_C"] = {plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d};
   j["pregrasps"] = json::array();
   for (std::size_t rank = 0; rank < r.grasps.size(); ++rank)
     j["pregrasps"].push_back(grasp_json(hand, X_CO, r.grasps[rank], rank, run.params.problem.friction));
-  j["verification"] = {{"candidates_examined", r.selection.candidates}, {"rejected_by_fcl", r.selection.rejected_by_fcl},
-                       {"rejected_by_max_q", r.selection.rejected_by_q}, {"max_q_mm", run.params.selection.max_q_mm}};
+  j["verification"] = {{"candidates_examined", r.selection.candidates},
+                       {"rejected_by_fcl", r.selection.rejected_by_fcl},
+                       {"rejected_by_max_q", r.selection.rejected_by_q},
+                       {"max_q_mm", run.params.selection.max_q_mm}};
   if (!r.diagnosis.empty()) j["diagnosis"] = r.diagnosis;
   if (!r.warnings.empty()) j["warnings"] = r.warnings;
   return j;
@@ -197,13 +217,14 @@ std::string convergence_csv(const OptimizerResult& result) {
   std::ostringstream s;
   s << "generation,evaluations,generation_best,best_so_far,online,offline,generation_mean\n";
   for (const auto& h : result.history)
-    s << h.generation << ',' << h.evaluations << ',' << h.generation_best << ',' << h.best_so_far << ',' << h.online << ','
-      << h.offline << ',' << h.generation_mean << '\n';
+    s << h.generation << ',' << h.evaluations << ',' << h.generation_best << ',' << h.best_so_far << ',' << h.online
+      << ',' << h.offline << ',' << h.generation_mean << '\n';
   return s.str();
 }
 
 void save_convergence_plot(const std::string& path, const OptimizerResult& result, const std::string& hand) {
-  PlotSeries best{"best so far", {}, {}, {200, 40, 40}}, on{"on-line", {}, {}, {40, 90, 200}}, off{"off-line", {}, {}, {40, 160, 60}};
+  PlotSeries best{"best so far", {}, {}, {200, 40, 40}}, on{"on-line", {}, {}, {40, 90, 200}},
+      off{"off-line", {}, {}, {40, 160, 60}};
   for (const auto& h : result.history) {
     for (auto* s : {&best, &on, &off}) s->x.push_back(static_cast<double>(h.evaluations));
     best.y.push_back(h.best_so_far);
@@ -265,14 +286,14 @@ void print_summary(const PlanRun& run, const std::string& grasps_path, double to
   std::cout << "object " << run.perceived.target << ": " << run.model.points_C.size() << " points ("
             << run.model.observed_count() << " observed), "
             << static_cast<int>(std::lround(1000 * run.problem.object().extent_O_m.z())) << " mm tall\n"
-            << r.search.planner << " with " << run.problem.hand().name << ": " << r.search.evaluations << " evaluations in "
-            << std::fixed << std::setprecision(2) << r.search.seconds << " s (" << r.threads << " threads, seed "
-            << p.search.seed << "), " << to_string(r.search.status) << "\n"
+            << r.search.planner << " with " << run.problem.hand().name << ": " << r.search.evaluations
+            << " evaluations in " << std::fixed << std::setprecision(2) << r.search.seconds << " s (" << r.threads
+            << " threads, seed " << p.search.seed << "), " << to_string(r.search.status) << "\n"
             << "best pregrasp: Q = " << best.q_mm << " mm (mean over " << run.problem.hand().contacts.size()
             << " contacts)\n"
-            << "executed on the model: start " << std::setprecision(0) << 1000 * c.start.distance_m << " mm back, approach "
-            << 1000 * c.closed.approach_m << " mm, closed: " << c.closed.contacts.size() << " contacts, "
-            << std::setprecision(3)
+            << "executed on the model: start " << std::setprecision(0) << 1000 * c.start.distance_m
+            << " mm back, approach " << 1000 * c.closed.approach_m << " mm, closed: " << c.closed.contacts.size()
+            << " contacts, " << std::setprecision(3)
             << (c.quality.force_closure ? "force closure, epsilon " + std::to_string(c.quality.epsilon)
                                         : std::string("no force closure"))
             << "\n";
@@ -310,8 +331,8 @@ int run_plan(PlanOptions& o) {
   const auto t0 = Clock::now();
   const Perceived perceived = perceive(po.input, po.seg, po.selector());
   const auto t2 = Clock::now();
-  const ObjectModel model =
-      build_object_model(perceived.scene.objects[static_cast<std::size_t>(perceived.target)], perceived.scene.plane, po.recon);
+  const ObjectModel model = build_object_model(perceived.scene.objects[static_cast<std::size_t>(perceived.target)],
+                                               perceived.scene.plane, po.recon);
   const auto t3 = Clock::now();
   const GraspProblem problem(load_hand(find_hand(o.hand)), model, o.params.problem);
   const auto t4 = Clock::now();
@@ -338,12 +359,14 @@ int run_plan(PlanOptions& o) {
   if (perceived.input.cloud.organized() && perceived.input.intrinsics && !result.grasps.empty())
     save_overlay(out_path("overlay.png"), run);
   const auto t7 = Clock::now();
-  j["timings_ms"] = {{"load", perceived.load_ms}, {"segmentation", perceived.segment_ms}, {"reconstruction", ms(t2, t3)},
-                     {"problem_setup", ms(t3, t4)}, {"search", result.search_ms}, {"verify_close_score", result.finish_ms},
-                     {"write", ms(t6, t7)}, {"total", ms(t0, t7)}};
+  j["timings_ms"] = {{"load", perceived.load_ms},    {"segmentation", perceived.segment_ms},
+                     {"reconstruction", ms(t2, t3)}, {"problem_setup", ms(t3, t4)},
+                     {"search", result.search_ms},   {"verify_close_score", result.finish_ms},
+                     {"write", ms(t6, t7)},          {"total", ms(t0, t7)}};
   write_text(out_path("grasps.json"), j.dump(2) + '\n');
   if (result.status == PlanStatus::kNoPregrasp) {
-    std::string msg = "no collision-free pregrasp found (" + std::to_string(result.search.evaluations) + " evaluations)";
+    std::string msg =
+        "no collision-free pregrasp found (" + std::to_string(result.search.evaluations) + " evaluations)";
     for (const auto& r : result.diagnosis) msg += "; " + r;
     throw Error(ErrorKind::kNoPregrasp, msg);
   }

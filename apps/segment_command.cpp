@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
-  cmd.add_option("INPUT", o.input.path, "PCD or PLY cloud, or a depth image (.png/.tif 16-bit, .tif/.exr 32-bit float metres)")
+  cmd.add_option("INPUT", o.input.path,
+                 "PCD or PLY cloud, or a depth image (.png/.tif 16-bit, .tif/.exr 32-bit float metres)")
       ->required();
   cmd.add_option("--intrinsics", o.input.intrinsics_path,
                  "camera intrinsics: ROS camera_info YAML or OpenCV calibration YAML (default for a depth image: "
@@ -33,40 +34,53 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
   cmd.add_option("--max-range", pp.max_range_m, "drop points farther than this from the camera, m (0 = off)")
       ->capture_default_str();
   cmd.add_option("--crop", o.crop, "workspace box in the camera frame, m: XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX")
-      ->delimiter(',')->expected(6);
+      ->delimiter(',')
+      ->expected(6);
   cmd.add_option("--voxel", pp.voxel_leaf_m, "voxel grid leaf, m (0 = off)")->capture_default_str();
   cmd.add_option("--sor-k", pp.sor_mean_k, "statistical outlier removal: neighbours (0 = off)")->capture_default_str();
-  cmd.add_option("--sor-std", pp.sor_stddev_mul, "statistical outlier removal: std-dev multiplier")->capture_default_str();
+  cmd.add_option("--sor-std", pp.sor_stddev_mul, "statistical outlier removal: std-dev multiplier")
+      ->capture_default_str();
   auto& pl = o.seg.plane;
   cmd.add_option("--plane-dist", pl.distance_threshold_m, "table RANSAC inlier distance, m")->capture_default_str();
   cmd.add_option("--plane-angle", pl.max_angle_deg, "largest angle between the table normal and --up, degrees")
       ->capture_default_str();
   cmd.add_option("--up", o.up, "expected table normal in the camera frame: X,Y,Z (default 0,-1,0: camera looking down)")
-      ->delimiter(',')->expected(3);
+      ->delimiter(',')
+      ->expected(3);
   auto& cl = o.seg.cluster;
-  cmd.add_option("--cluster-tol", cl.tolerance_m, "Euclidean cluster tolerance, m (0 = 2.5 x voxel)")->capture_default_str();
+  cmd.add_option("--cluster-tol", cl.tolerance_m, "Euclidean cluster tolerance, m (0 = 2.5 x voxel)")
+      ->capture_default_str();
   cmd.add_option("--min-points", cl.min_points, "smallest object, points after downsampling")->capture_default_str();
   cmd.add_option("--min-extent", cl.min_extent_m, "smallest object size (largest side), m")->capture_default_str();
   cmd.add_option("--max-extent", cl.max_extent_m, "largest object size (largest side), m")->capture_default_str();
-  cmd.add_option("--min-height", cl.min_height_m, "object points start this high above the table, m")->capture_default_str();
-  cmd.add_option("--max-height", cl.max_height_m, "object points end this high above the table, m")->capture_default_str();
+  cmd.add_option("--min-height", cl.min_height_m, "object points start this high above the table, m")
+      ->capture_default_str();
+  cmd.add_option("--max-height", cl.max_height_m, "object points end this high above the table, m")
+      ->capture_default_str();
   cmd.add_option("--object", o.object, "target object: largest, nearest, or an id K from segments.json")
       ->capture_default_str();
   cmd.add_option("--object-pixel", o.object_pixel, "target object by a pixel U,V of an organized input")
-      ->delimiter(',')->expected(2);
+      ->delimiter(',')
+      ->expected(2);
   cmd.add_option("--completion", o.completion, "unseen side: mirror (half turn about a vertical axis) or none")
       ->capture_default_str();
-  cmd.add_option("--mesh", o.mesh, "object mesh: hull (closed, convex), heightfield (closed, follows a dished top), poisson (closed), greedy (open)")
+  cmd.add_option("--mesh", o.mesh,
+                 "object mesh: hull (closed, convex), heightfield (closed, follows a dished top), poisson (closed), "
+                 "greedy (open)")
       ->capture_default_str();
 }
 
 void PerceptionOptions::finalize() {
   const int given = (fx > 0) + (fy > 0) + (cx != 0) + (cy != 0);
   if (given > 0 && given < 4)
-    throw Error(ErrorKind::kUsage, "--fx --fy --cx --cy must be given together (got " + std::to_string(given) + " of 4)");
+    throw Error(ErrorKind::kUsage,
+                "--fx --fy --cx --cy must be given together (got " + std::to_string(given) + " of 4)");
   if (given == 4) {
     CameraIntrinsics K;
-    K.fx = fx; K.fy = fy; K.cx = cx; K.cy = cy;
+    K.fx = fx;
+    K.fy = fy;
+    K.cx = cx;
+    K.cy = cy;
     input.intrinsics = K;
   }
   input = with_companion_files(input);
@@ -99,8 +113,9 @@ TargetSelector PerceptionOptions::selector() const {
 }
 
 void add_segment_command(CLI::App& app, SegmentOptions& o) {
-  auto* cmd = app.add_subcommand("segment", "find the table and the objects on it; write segments.json, labels, "
-                                            "object clouds and meshes, and an overlay");
+  auto* cmd = app.add_subcommand("segment",
+                                 "find the table and the objects on it; write segments.json, labels, "
+                                 "object clouds and meshes, and an overlay");
   add_perception_options(*cmd, o.perception);
   cmd->add_option("--out", o.out, "output folder (created; files in it with the same names are replaced)")->required();
   cmd->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
@@ -162,19 +177,24 @@ int run_segment(SegmentOptions& opt) {
   json j;
   j["schema"] = "graspga.segments/1";
   j["input"] = {{"path", po.input.path},
-                {"kind", input.kind == InputKind::kDepthImage ? "depth_image" : input.kind == InputKind::kPcd ? "pcd" : "ply"},
+                {"kind", input.kind == InputKind::kDepthImage ? "depth_image"
+                         : input.kind == InputKind::kPcd      ? "pcd"
+                                                              : "ply"},
                 {"points", input.cloud.size()},
                 {"finite_points", input.cloud.count_finite()},
                 {"organized", input.cloud.organized()},
                 {"width", input.cloud.width},
                 {"height", input.cloud.height}};
   if (input.intrinsics)
-    j["input"]["intrinsics"] = {{"fx", input.intrinsics->fx}, {"fy", input.intrinsics->fy},
-                                {"cx", input.intrinsics->cx}, {"cy", input.intrinsics->cy}};
+    j["input"]["intrinsics"] = {{"fx", input.intrinsics->fx},
+                                {"fy", input.intrinsics->fy},
+                                {"cx", input.intrinsics->cx},
+                                {"cy", input.intrinsics->cy}};
   j["frame"] = "camera optical frame (x right, y down, z forward), metres";
-  j["plane"] = {{"coefficients", {scene.plane.normal_C.x(), scene.plane.normal_C.y(), scene.plane.normal_C.z(), scene.plane.d}},
-                {"equation", "a x + b y + c z + d = 0, (a, b, c) unit, towards the camera"},
-                {"inliers", scene.plane.inlier_count}};
+  j["plane"] = {
+      {"coefficients", {scene.plane.normal_C.x(), scene.plane.normal_C.y(), scene.plane.normal_C.z(), scene.plane.d}},
+      {"equation", "a x + b y + c z + d = 0, (a, b, c) unit, towards the camera"},
+      {"inliers", scene.plane.inlier_count}};
   j["filtered_points"] = scene.filtered_point_count;
   j["target"] = target;
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
@@ -202,7 +222,11 @@ int run_segment(SegmentOptions& opt) {
                 {"mesh_vertices", m.mesh_C.vertices.size()},
                 {"mesh_triangles", m.mesh_C.triangles.size()},
                 {"mesh_open_edges", m.mesh_C.open_edge_count()}}},
-              {"files", {{"cloud", stem + ".pcd"}, {"completed_cloud", stem + "_completed.pcd"}, {"mesh_ply", stem + ".ply"}, {"mesh_obj", stem + ".obj"}}}};
+              {"files",
+               {{"cloud", stem + ".pcd"},
+                {"completed_cloud", stem + "_completed.pcd"},
+                {"mesh_ply", stem + ".ply"},
+                {"mesh_obj", stem + ".obj"}}}};
     j["objects"].push_back(e);
     Cloud seen, all;
     for (std::size_t i = 0; i < m.points_C.size(); ++i) {
@@ -230,15 +254,13 @@ int run_segment(SegmentOptions& opt) {
     j["notes"].push_back("no overlay.png: an unorganized cloud has no image grid to draw on");
   }
   const auto t4 = Clock::now();
-  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-  j["timings_ms"] = {{"load", perceived.load_ms},
-                     {"preprocess", scene.times.preprocess_ms},
-                     {"plane", scene.times.plane_ms},
-                     {"clusters", scene.times.cluster_ms},
-                     {"normals", scene.times.normals_ms},
-                     {"labels", scene.times.labels_ms},
-                     {"reconstruction", ms(t2, t3)},
-                     {"write", ms(t3, t4)}};
+  auto ms = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  j["timings_ms"] = {{"load", perceived.load_ms},         {"preprocess", scene.times.preprocess_ms},
+                     {"plane", scene.times.plane_ms},     {"clusters", scene.times.cluster_ms},
+                     {"normals", scene.times.normals_ms}, {"labels", scene.times.labels_ms},
+                     {"reconstruction", ms(t2, t3)},      {"write", ms(t3, t4)}};
   {
     const std::string p = out_path("segments.json");
     std::ofstream f(p);
@@ -255,9 +277,9 @@ int run_segment(SegmentOptions& opt) {
                 << ob.centroid_C.x() << ", " << ob.centroid_C.y() << ", " << ob.centroid_C.z() << "] m\n";
     std::cout << "target " << target << ": " << models[static_cast<std::size_t>(target)].points_C.size()
               << " model points (" << models[static_cast<std::size_t>(target)].observed_count() << " observed), mesh "
-              << models[static_cast<std::size_t>(target)].mesh_C.triangles.size() << " triangles; "
-              << (void(o), "") << "wrote " << (fs::path(opt.out) / "segments.json").string() << " in "
-              << static_cast<int>(ms(t0, t4)) << " ms\n";
+              << models[static_cast<std::size_t>(target)].mesh_C.triangles.size() << " triangles; " << (void(o), "")
+              << "wrote " << (fs::path(opt.out) / "segments.json").string() << " in " << static_cast<int>(ms(t0, t4))
+              << " ms\n";
   }
   return 0;
 }

@@ -24,7 +24,8 @@ void apply_config_file(CLI::App& cmd, const std::string& path) {
     const std::string name = kv.first.as<std::string>();
     CLI::Option* opt = cmd.get_option_no_throw("--" + name);
     if (!opt || name == "config" || name == "help")
-      throw Error(ErrorKind::kUsage, path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
+      throw Error(ErrorKind::kUsage,
+                  path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
     if (opt->count() > 0) continue;  // the command line wins
     if (kv.second.IsSequence()) {
       for (const auto& v : kv.second) opt->add_result(v.as<std::string>());
@@ -76,7 +77,8 @@ std::string describe_options(const CLI::App& cmd) {
     }
     const std::string note = "  # " + opt->get_description() + (opt->count() ? "" : " (default)");
     if (values.empty()) {  // not set and no default: shown, but as a comment, so the file reads back
-      out << "# " << name << ":" << "  # " << opt->get_description() << " (not set)\n";
+      out << "# " << name << ":"
+          << "  # " << opt->get_description() << " (not set)\n";
       continue;
     }
     // A flag given: its results are "true"-like; a flag's default is empty, so it is skipped above.

@@ -63,7 +63,8 @@ Problem& problem(const std::string& hand, int points, bool near) {
   const double reach = 1000 * hand_reach_m(p.hand);
   for (int k = 0; k < 4096; ++k) {
     std::vector<double> g(b.size());
-    for (std::size_t i = 0; i < b.size(); ++i) g[i] = std::uniform_real_distribution<double>(b.lower[i], b.upper[i])(rng);
+    for (std::size_t i = 0; i < b.size(); ++i)
+      g[i] = std::uniform_real_distribution<double>(b.lower[i], b.upper[i])(rng);
     if (near) {
       g[0] = std::uniform_real_distribution<double>(-36 - reach, 36 + reach)(rng);
       g[1] = std::uniform_real_distribution<double>(-36 - reach, 36 + reach)(rng);

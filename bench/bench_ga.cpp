@@ -41,8 +41,8 @@ void paper_run(benchmark::State& state) {
   }
   state.counters["best_Q_mm"] = q;
   state.counters["evaluations"] = static_cast<double>(evaluations);
-  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(evaluations) * static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["evals_per_s"] = benchmark::Counter(
+      static_cast<double>(evaluations) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace

@@ -17,7 +17,8 @@ const graspga::Cloud& frame(const std::string& scene) {
   static std::map<std::string, graspga::Cloud> cache;
   auto it = cache.find(scene);
   if (it != cache.end()) return it->second;
-  std::vector<std::string> names = scene == "mixed" ? graspga::scenegen::sample_object_names() : std::vector<std::string>{scene};
+  std::vector<std::string> names =
+      scene == "mixed" ? graspga::scenegen::sample_object_names() : std::vector<std::string>{scene};
   auto spec = graspga::scenegen::make_tabletop_scene(names, {}, 7);
   auto r = graspga::scenegen::render(spec);
   return cache[scene] = graspga::depth_to_cloud(r.depth, spec.K, nullptr);

@@ -17,13 +17,15 @@ using namespace graspga;
 
 int main(int argc, char** argv) {
   const int views = argc > 1 ? std::atoi(argv[1]) : 3;
-  std::printf("| object | mesh | completion | accuracy median / p90 mm | completeness median / p90 mm | closed | ms |\n");
+  std::printf(
+      "| object | mesh | completion | accuracy median / p90 mm | completeness median / p90 mm | closed | ms |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   const std::string ycb = std::string(GRASPGA_SOURCE_DIR) + "/../shared/data/ycb";
   for (const auto& name : scenegen::benchmark_object_names()) {
     if ((name == "mustard" || name == "gelatin") && !std::filesystem::is_directory(ycb)) continue;
     const TriangleMesh object_mesh = scenegen::benchmark_object_mesh(name, ycb);
-    for (MeshMethod mesh : {MeshMethod::kConvexHull, MeshMethod::kHeightField, MeshMethod::kPoisson, MeshMethod::kGreedy}) {
+    for (MeshMethod mesh :
+         {MeshMethod::kConvexHull, MeshMethod::kHeightField, MeshMethod::kPoisson, MeshMethod::kGreedy}) {
       if (argc > 2 && std::string(argv[2]) != to_string(mesh)) continue;
       for (CompletionMethod comp : {CompletionMethod::kNone, CompletionMethod::kMirror}) {
         std::vector<float> acc, cpl;

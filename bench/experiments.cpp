@@ -93,7 +93,8 @@ void render_pregrasp(const std::string& path, const HandModel& hand, const Objec
       img.at<cv::Vec3b>(v, u) = cv::Vec3b(p[2], p[1], p[0]);
     }
   char buf[96];
-  std::snprintf(buf, sizeof buf, "%s  Q = %.2f mm (mean of %zu contacts)", hand.name.c_str(), best.q_mm, hand.contacts.size());
+  std::snprintf(buf, sizeof buf, "%s  Q = %.2f mm (mean of %zu contacts)", hand.name.c_str(), best.q_mm,
+                hand.contacts.size());
   cv::putText(img, buf, {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::imwrite(path, img);
 }
@@ -123,8 +124,9 @@ int main(int argc, char** argv) {
   fig6->add_option("--generations", generations, "generations per run")->capture_default_str();
   fig6->add_option("--runs", runs, "runs per combination")->capture_default_str();
   int samples = 20000;
-  auto* holdable = app.add_subcommand("holdable", "how rare grasps that hold are: random collision-free pregrasps on each true "
-                                                 "mesh, executed as the planner does (20 mm standoff, approach, auto-grasp)");
+  auto* holdable = app.add_subcommand("holdable",
+                                      "how rare grasps that hold are: random collision-free pregrasps on each true "
+                                      "mesh, executed as the planner does (20 mm standoff, approach, auto-grasp)");
   holdable->add_option("--samples", samples, "random pregrasps per hand and object")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out);
@@ -139,12 +141,12 @@ int main(int argc, char** argv) {
     const Rgb8 colours[4] = {{30, 80, 200}, {90, 170, 240}, {200, 40, 40}, {240, 120, 120}};
     int c = 0;
     for (const std::string planner : {"ga", "random"}) {
-      const OptimizerResult r = run_planner(parse_enum<OptimizerKind>(planner, "planner"), hand, glass.geometry,
-                                            evaluations, 1, threads);
+      const OptimizerResult r =
+          run_planner(parse_enum<OptimizerKind>(planner, "planner"), hand, glass.geometry, evaluations, 1, threads);
       PlotSeries on{planner + " on-line", {}, {}, colours[c++]}, off{planner + " off-line", {}, {}, colours[c++]};
       for (const auto& h : r.history) {
-        csv << planner << ',' << h.generation << ',' << h.evaluations << ',' << h.generation_best << ',' << h.best_so_far << ','
-            << h.online << ',' << h.offline << '\n';
+        csv << planner << ',' << h.generation << ',' << h.evaluations << ',' << h.generation_best << ','
+            << h.best_so_far << ',' << h.online << ',' << h.offline << '\n';
         on.x.push_back(static_cast<double>(h.evaluations));
         on.y.push_back(h.online);
         off.x.push_back(static_cast<double>(h.evaluations));
@@ -155,9 +157,10 @@ int main(int argc, char** argv) {
       std::printf("fig5 %s: best Q %.3f mm after %lld evaluations (%.1f s)\n", planner.c_str(), r.best.fitness,
                   static_cast<long long>(r.evaluations), r.seconds);
     }
-    save_line_plot(out + "/fig5_" + std::to_string(evaluations) + ".png",
-              "On-line and off-line performance, Barrett hand, glass (" + std::to_string(evaluations) + " evaluations)",
-              "function evaluations", "Q (mm)", series, 120);
+    save_line_plot(
+        out + "/fig5_" + std::to_string(evaluations) + ".png",
+        "On-line and off-line performance, Barrett hand, glass (" + std::to_string(evaluations) + " evaluations)",
+        "function evaluations", "Q (mm)", series, 120);
   }
 
   if (table3->parsed()) {
@@ -192,13 +195,17 @@ int main(int argc, char** argv) {
     const int cw = 90, ch = 34, L = 150, T = 60;
     cv::Mat img(T + ch * 14 + 40, L + cw * 8 + 20, CV_8UC3, cv::Scalar(255, 255, 255));
     double lo = 1e9, hi = 0;
-    for (const auto& [k, v] : cell) { lo = std::min(lo, v); hi = std::max(hi, v); }
+    for (const auto& [k, v] : cell) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
     int row = 0;
     for (double pc : pcs)
       for (int n : {50, 100}) {
         char lab[32];
         std::snprintf(lab, sizeof lab, "p_c %.2f n %d", pc, n);
-        cv::putText(img, lab, {8, T + ch * row + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+        cv::putText(img, lab, {8, T + ch * row + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+                    cv::LINE_AA);
         for (std::size_t j = 0; j < pms.size(); ++j) {
           const double v = cell[{pc, pms[j], n}];
           const double t = hi > lo ? (v - lo) / (hi - lo) : 0;
@@ -206,17 +213,20 @@ int main(int argc, char** argv) {
           cv::rectangle(img, rc, cv::Scalar(60, 200 * (1 - t) + 40, 200 * t + 40), cv::FILLED);
           char txt[16];
           std::snprintf(txt, sizeof txt, "%.2f", v);
-          cv::putText(img, txt, {rc.x + 18, rc.y + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+          cv::putText(img, txt, {rc.x + 18, rc.y + 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+                      cv::LINE_AA);
         }
         ++row;
       }
     for (std::size_t j = 0; j < pms.size(); ++j) {
       char txt[16];
       std::snprintf(txt, sizeof txt, "p_m %.2f", pms[j]);
-      cv::putText(img, txt, {L + cw * static_cast<int>(j) + 8, T - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, txt, {L + cw * static_cast<int>(j) + 8, T - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                  cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
-    cv::putText(img, "mean best Q (mm) of " + std::to_string(runs) + " runs x " + std::to_string(generations) + " generations",
-                {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(
+        img, "mean best Q (mm) of " + std::to_string(runs) + " runs x " + std::to_string(generations) + " generations",
+        {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::imwrite(out + "/table3.png", img);
   }
 
@@ -251,10 +261,11 @@ int main(int argc, char** argv) {
             best.fitness = best.q_mm = q.back();
           }
         }
-        csv << hname << ',' << oname << ',' << q.size() << ',' << generations << ',' << mean(q) << ',' << best.fitness << ','
-            << rejected << '/' << examined << '\n';
-        std::printf("fig6 %s x %s: mean best Q %.3f mm over %zu runs, best %.3f (candidates FCL rejected: %zu of %zu)\n",
-                    hname.c_str(), oname.c_str(), mean(q), q.size(), best.fitness, rejected, examined);
+        csv << hname << ',' << oname << ',' << q.size() << ',' << generations << ',' << mean(q) << ',' << best.fitness
+            << ',' << rejected << '/' << examined << '\n';
+        std::printf(
+            "fig6 %s x %s: mean best Q %.3f mm over %zu runs, best %.3f (candidates FCL rejected: %zu of %zu)\n",
+            hname.c_str(), oname.c_str(), mean(q), q.size(), best.fitness, rejected, examined);
         std::fflush(stdout);
         if (!q.empty()) render_pregrasp(out + "/fig6_" + hname + "_" + oname + ".png", hand, oc, best);
       }
@@ -305,13 +316,15 @@ int main(int argc, char** argv) {
             if (sampler == 0) {
               for (std::size_t k = 0; k < b.size(); ++k) genes[k] = b.lower[k] + (b.upper[k] - b.lower[k]) * U(rng);
             } else {
-              const Eigen::Vector3f& p = surface[static_cast<std::size_t>(U(rng) * static_cast<double>(surface.size() - 1))];
+              const Eigen::Vector3f& p =
+                  surface[static_cast<std::size_t>(U(rng) * static_cast<double>(surface.size() - 1))];
               const Eigen::Vector3d n = truth.sdf.normal(p, 0.002f).cast<double>();
               Eigen::Vector3d tilt = Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5).cross(n);
               if (tilt.norm() < 1e-9) tilt = n.unitOrthogonal();
               const Eigen::Vector3d a = Eigen::AngleAxisd(M_PI / 6 * U(rng), tilt.normalized()) * (-n);
               Eigen::Isometry3d X_OA = Eigen::Isometry3d::Identity();
-              const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
+              const Eigen::Matrix3d R =
+                  Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), a).toRotationMatrix();
               X_OA.linear() = R * Eigen::AngleAxisd(2 * M_PI * U(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
               X_OA.translation() = p.cast<double>() - (0.06 * U(rng)) * a;
               Eigen::VectorXd amp(hand.eigengrasp_count());
@@ -333,10 +346,10 @@ int main(int argc, char** argv) {
           }
         for (int sampler = 0; sampler < 2; ++sampler) {
           const char* sname = sampler == 0 ? "uniform" : "surface";
-          csv << hname << ',' << oname << ',' << sname << ',' << samples << ',' << free[sampler] << ',' << hold[sampler] << ','
-              << (free[sampler] ? static_cast<double>(hold[sampler]) / free[sampler] : 0.0) << '\n';
-          std::printf("holdable %s x %s, %s: %ld of %d pregrasps collision-free, %ld of them hold (%.2f%%)\n", hname.c_str(),
-                      oname.c_str(), sname, free[sampler], samples, hold[sampler],
+          csv << hname << ',' << oname << ',' << sname << ',' << samples << ',' << free[sampler] << ',' << hold[sampler]
+              << ',' << (free[sampler] ? static_cast<double>(hold[sampler]) / free[sampler] : 0.0) << '\n';
+          std::printf("holdable %s x %s, %s: %ld of %d pregrasps collision-free, %ld of them hold (%.2f%%)\n",
+                      hname.c_str(), oname.c_str(), sname, free[sampler], samples, hold[sampler],
                       free[sampler] ? 100.0 * hold[sampler] / free[sampler] : 0.0);
         }
         std::fflush(stdout);

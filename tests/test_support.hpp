@@ -20,9 +20,9 @@ inline std::string shared_data() { return std::string(GRASPGA_SOURCE_DIR) + "/..
 inline std::string pcl_data() { return std::string(GRASPGA_BINARY_DIR) + "/external/pcldata"; }
 inline std::string bin(const std::string& name) { return std::string(GRASPGA_BINARY_DIR) + "/bin/" + name; }
 
-#define GRASPGA_REQUIRE_FILE(path)                                                            \
-  do {                                                                                        \
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << "test data not found: " << (path);   \
+#define GRASPGA_REQUIRE_FILE(path)                                                         \
+  do {                                                                                     \
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "test data not found: " << (path); \
   } while (0)
 
 /// What a run of the graspga program printed (stdout and stderr) and its exit code.

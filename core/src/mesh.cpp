@@ -145,7 +145,8 @@ TriangleMesh load_obj(const std::string& path) {
       std::string tok;
       while (ss >> tok) {
         const int i = std::atoi(tok.c_str());  // "7/3/2" -> 7
-        if (i == 0) throw Error(ErrorKind::kBadInput, path + ":" + std::to_string(lineno) + ": bad face index '" + tok + "'");
+        if (i == 0)
+          throw Error(ErrorKind::kBadInput, path + ":" + std::to_string(lineno) + ": bad face index '" + tok + "'");
         idx.push_back(i > 0 ? i - 1 : static_cast<int>(m.vertices.size()) + i);
       }
       for (int i : idx)
@@ -173,10 +174,14 @@ std::vector<Eigen::Vector3f> sample_surface(const TriangleMesh& m, std::size_t n
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = U(rng) * total;
-    const std::size_t k = std::min<std::size_t>(std::lower_bound(cum.begin(), cum.end(), r) - cum.begin(), cum.size() - 1);
+    const std::size_t k =
+        std::min<std::size_t>(std::lower_bound(cum.begin(), cum.end(), r) - cum.begin(), cum.size() - 1);
     const auto& t = m.triangles[k];
     double a = U(rng), b = U(rng);
-    if (a + b > 1) { a = 1 - a; b = 1 - b; }
+    if (a + b > 1) {
+      a = 1 - a;
+      b = 1 - b;
+    }
     out.push_back(m.vertices[t[0]] + static_cast<float>(a) * (m.vertices[t[1]] - m.vertices[t[0]]) +
                   static_cast<float>(b) * (m.vertices[t[2]] - m.vertices[t[0]]));
   }
@@ -207,7 +212,10 @@ float point_triangle_distance2(const Eigen::Vector3f& p, const Eigen::Vector3f& 
 }
 
 std::vector<float> distances_to_mesh(const std::vector<Eigen::Vector3f>& queries, const TriangleMesh& m) {
-  struct Sphere { Eigen::Vector3f c; float r; };
+  struct Sphere {
+    Eigen::Vector3f c;
+    float r;
+  };
   std::vector<Sphere> spheres;
   spheres.reserve(m.triangles.size());
   for (const auto& t : m.triangles) {

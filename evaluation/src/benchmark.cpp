@@ -50,10 +50,12 @@ void save_scene_picture(const std::string& path, const HandModel& hand, const Pl
   for (const auto& q : truth_O.vertices) top = std::max(top, q.z());
   const Eigen::Vector3f target(0, 0, 0.5f * top);
   const CameraIntrinsics K = scenegen::centred_intrinsics(400, 300, 500);
-  const RgbImage a = scenegen::render_still({model, truth, hand_object(p.start.X_OB, p.start.dofs, false)}, target, 0.7f, K, 0.5f);
-  const RgbImage b = scenegen::render_still(
-      {truth, v.closed_joints.size() ? hand_object(v.closed_X_OB, v.closed_joints, true) : hand_object(p.start.X_OB, p.start.dofs, false)},
-      target, 0.7f, K, 0.5f);
+  const RgbImage a =
+      scenegen::render_still({model, truth, hand_object(p.start.X_OB, p.start.dofs, false)}, target, 0.7f, K, 0.5f);
+  const RgbImage b =
+      scenegen::render_still({truth, v.closed_joints.size() ? hand_object(v.closed_X_OB, v.closed_joints, true)
+                                                            : hand_object(p.start.X_OB, p.start.dofs, false)},
+                             target, 0.7f, K, 0.5f);
   RgbImage out;
   out.width = a.width + b.width;
   out.height = a.height;
@@ -71,8 +73,8 @@ struct JudgedScene {
   bool segmented = true;
   ObjectModel model;
   double segment_ms = 0;
-  TriangleMesh truth;        ///< in O
-  Eigen::Vector4d table_O;   ///< the true table in O
+  TriangleMesh truth;       ///< in O
+  Eigen::Vector4d table_O;  ///< the true table in O
   double observed_p50_mm = 0, model_p90_mm = 0;
 };
 
@@ -143,17 +145,18 @@ std::string BenchmarkRow::verdict() const {
 
 std::string csv_header(const BenchmarkRow*) {
   return "hand,config,object,pose,view,planned,q_mm,potential_epsilon,model_force_closure,model_epsilon,model_contacts,"
-         "gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts,observed_to_truth_p50_mm,model_to_truth_p90_mm,"
+         "gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts,observed_to_truth_p50_mm,model_to_truth_"
+         "p90_mm,"
          "standoff_mm,standoff_clear,gt_collision,plan_ms\n";
 }
 
 std::string csv_line(const BenchmarkRow& r) {
   std::ostringstream s;
-  s << r.hand << ',' << r.config << ',' << r.object << ',' << r.pose << ',' << r.view << ',' << r.planned << ',' << r.q_mm
-    << ',' << r.potential_epsilon << ',' << r.model_force_closure << ',' << r.model_epsilon << ',' << r.model_contacts << ','
-    << r.gt_pregrasp_collision_free << ',' << r.gt_force_closure << ',' << r.gt_epsilon << ',' << r.gt_contacts << ','
-    << r.observed_to_truth_p50_mm << ',' << r.model_to_truth_p90_mm << ',' << r.standoff_mm << ',' << r.standoff_clear << ','
-    << r.gt_collision << ',' << r.plan_ms << '\n';
+  s << r.hand << ',' << r.config << ',' << r.object << ',' << r.pose << ',' << r.view << ',' << r.planned << ','
+    << r.q_mm << ',' << r.potential_epsilon << ',' << r.model_force_closure << ',' << r.model_epsilon << ','
+    << r.model_contacts << ',' << r.gt_pregrasp_collision_free << ',' << r.gt_force_closure << ',' << r.gt_epsilon
+    << ',' << r.gt_contacts << ',' << r.observed_to_truth_p50_mm << ',' << r.model_to_truth_p90_mm << ','
+    << r.standoff_mm << ',' << r.standoff_clear << ',' << r.gt_collision << ',' << r.plan_ms << '\n';
   return s.str();
 }
 
@@ -164,10 +167,10 @@ std::string csv_header(const CandidateRow*) {
 
 std::string csv_line(const CandidateRow& c) {
   std::ostringstream s;
-  s << c.hand << ',' << c.config << ',' << c.object << ',' << c.pose << ',' << c.view << ',' << c.rank << ',' << c.q_mm << ','
-    << c.model_holds << ',' << c.start_clear << ',' << c.standoff_mm << ',' << c.approach_z << ',' << c.model_epsilon << ','
-    << c.model_contacts << ',' << c.model_contact_links << ',' << c.gt_pregrasp_collision_free << ',' << c.gt_force_closure
-    << ',' << c.gt_epsilon << ',' << c.gt_contacts << '\n';
+  s << c.hand << ',' << c.config << ',' << c.object << ',' << c.pose << ',' << c.view << ',' << c.rank << ',' << c.q_mm
+    << ',' << c.model_holds << ',' << c.start_clear << ',' << c.standoff_mm << ',' << c.approach_z << ','
+    << c.model_epsilon << ',' << c.model_contacts << ',' << c.model_contact_links << ',' << c.gt_pregrasp_collision_free
+    << ',' << c.gt_force_closure << ',' << c.gt_epsilon << ',' << c.gt_contacts << '\n';
   return s.str();
 }
 
@@ -233,7 +236,8 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
                 EvalWorkspace ws = problem.evaluator().make_workspace();
                 EvalExtras extras;
                 extras.potential = true;
-                row.potential_epsilon = problem.evaluator().evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
+                row.potential_epsilon =
+                    problem.evaluator().evaluate(best.pregrasp.genes.data(), ws, extras).potential_epsilon;
                 auto judge = [&](const PlannedGrasp& g) {
                   return judge_on_ground_truth(hand, problem.space(), g, judged_mesh, judged_table, params.wrench());
                 };
@@ -294,10 +298,12 @@ std::string BenchmarkSummary::markdown() const {
         "collision-free | median epsilon | median Q (mm) | median time per plan (ms) | slowest plan (ms) |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [key, t] : tally) {
-    auto pct = [&](int n) { return std::to_string(static_cast<int>(std::lround(100.0 * n / std::max(1, t.scenes)))) + "%"; };
-    md << "| " << key.first << " | " << key.second << " | " << t.scenes << " | " << pct(t.success) << " | " << pct(t.fc) << " | "
-       << pct(t.free) << " | " << std::setprecision(3) << median(t.eps) << " | " << std::setprecision(1) << std::fixed
-       << median(t.q) << " | " << std::setprecision(0) << median(t.ms) << " | "
+    auto pct = [&](int n) {
+      return std::to_string(static_cast<int>(std::lround(100.0 * n / std::max(1, t.scenes)))) + "%";
+    };
+    md << "| " << key.first << " | " << key.second << " | " << t.scenes << " | " << pct(t.success) << " | " << pct(t.fc)
+       << " | " << pct(t.free) << " | " << std::setprecision(3) << median(t.eps) << " | " << std::setprecision(1)
+       << std::fixed << median(t.q) << " | " << std::setprecision(0) << median(t.ms) << " | "
        << (t.ms.empty() ? 0.0 : *std::max_element(t.ms.begin(), t.ms.end())) << " |\n";
     md.unsetf(std::ios::fixed);
   }
@@ -311,19 +317,20 @@ std::string BenchmarkSummary::markdown() const {
     md << "| " << key.first << " | " << key.second << " |";
     for (const auto& obj : objects) {
       const auto it = per_object.find(obj);
-      md << " " << (it == per_object.end() ? 0 : it->second.first) << "/" << (it == per_object.end() ? 0 : it->second.second)
-         << " |";
+      md << " " << (it == per_object.end() ? 0 : it->second.first) << "/"
+         << (it == per_object.end() ? 0 : it->second.second) << " |";
     }
     md << "\n";
   }
   if (!candidates.empty()) {
     md << "\nEvery candidate judged on the truth (candidates.csv):\n\n| hand | objective:ranking | scenes where some "
-          "candidate holds | scenes where the top one holds | candidates that hold on the model | of them, on the truth |\n"
+          "candidate holds | scenes where the top one holds | candidates that hold on the model | of them, on the "
+          "truth |\n"
           "|---|---|---|---|---|---|\n";
     for (const auto& [key, ct] : candidates) {
       const Tally& t = tally.at(key);
-      md << "| " << key.first << " | " << key.second << " | " << ct.scenes_reachable << " of " << t.scenes << " | " << t.success
-         << " | " << ct.model_holds << " | " << ct.model_and_truth_hold << " |\n";
+      md << "| " << key.first << " | " << key.second << " | " << ct.scenes_reachable << " of " << t.scenes << " | "
+         << t.success << " | " << ct.model_holds << " | " << ct.model_and_truth_hold << " |\n";
     }
   }
   return md.str();

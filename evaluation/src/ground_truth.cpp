@@ -36,8 +36,9 @@ GroundTruthVerdict judge_on_ground_truth(const HandModel& hand, const SearchSpac
   double r = 1e-3;
   for (const auto& q : mesh_T.vertices) r = std::max(r, (q.cast<double>() - centre).norm());
   // No hull where the bound already proves that the grasp does not hold.
-  const WrenchQuality q = epsilon_upper_bound(g.contacts, centre, r, wrench) > 0 ? wrench_quality(g.contacts, centre, r, wrench)
-                                                                                 : WrenchQuality{};
+  const WrenchQuality q = epsilon_upper_bound(g.contacts, centre, r, wrench) > 0
+                              ? wrench_quality(g.contacts, centre, r, wrench)
+                              : WrenchQuality{};
   v.force_closure = q.force_closure;
   v.epsilon = q.epsilon;
   v.contacts = g.contacts.size();

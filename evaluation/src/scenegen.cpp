@@ -25,9 +25,11 @@ const std::vector<std::string>& benchmark_object_names() {
 
 TriangleMesh benchmark_object_mesh(const std::string& name, const std::string& ycb) {
   if (name == "mustard" || name == "gelatin") {
-    const std::string file = ycb + "/" + (name == "mustard" ? "mustard_bottle" : "gelatin_box") + "/textured_simple_reoriented.obj";
+    const std::string file =
+        ycb + "/" + (name == "mustard" ? "mustard_bottle" : "gelatin_box") + "/textured_simple_reoriented.obj";
     if (!std::filesystem::is_regular_file(file))
-      throw Error(ErrorKind::kBadInput, file + ": YCB mesh not found (give --ycb, or leave " + name + " out of --objects)");
+      throw Error(ErrorKind::kBadInput,
+                  file + ": YCB mesh not found (give --ycb, or leave " + name + " out of --objects)");
     return load_obj(file);
   }
   return make_sample_object(name);
@@ -36,14 +38,16 @@ TriangleMesh benchmark_object_mesh(const std::string& name, const std::string& y
 TriangleMesh make_sample_object(const std::string& name) {
   using V = Eigen::Vector2f;
   if (name == "glass")  // tumbler: 64 mm base, 72 mm rim, 120 mm tall, 3 mm wall, 12 mm foot
-    return make_revolution({V(0, 0), V(0.032f, 0), V(0.036f, 0.12f), V(0.033f, 0.12f), V(0.0295f, 0.012f), V(0, 0.012f)}, 48);
+    return make_revolution(
+        {V(0, 0), V(0.032f, 0), V(0.036f, 0.12f), V(0.033f, 0.12f), V(0.0295f, 0.012f), V(0, 0.012f)}, 48);
   if (name == "saucer")  // 150 mm across, 20 mm tall, a dished top
-    return make_revolution({V(0, 0), V(0.045f, 0), V(0.05f, 0.006f), V(0.075f, 0.018f), V(0.073f, 0.02f),
-                            V(0.048f, 0.01f), V(0, 0.008f)}, 64);
+    return make_revolution(
+        {V(0, 0), V(0.045f, 0), V(0.05f, 0.006f), V(0.075f, 0.018f), V(0.073f, 0.02f), V(0.048f, 0.01f), V(0, 0.008f)},
+        64);
   if (name == "toothpaste") return make_box(0.19f, 0.045f, 0.04f);
   if (name == "bottle")  // 70 mm body, shoulder, 26 mm neck, 240 mm tall
-    return make_revolution({V(0, 0), V(0.035f, 0), V(0.035f, 0.15f), V(0.03f, 0.18f), V(0.014f, 0.2f),
-                            V(0.013f, 0.24f), V(0, 0.24f)}, 48);
+    return make_revolution(
+        {V(0, 0), V(0.035f, 0), V(0.035f, 0.15f), V(0.03f, 0.18f), V(0.014f, 0.2f), V(0.013f, 0.24f), V(0, 0.24f)}, 48);
   throw Error(ErrorKind::kUsage, "unknown sample object '" + name + "' (expected glass, saucer, toothpaste or bottle)");
 }
 
@@ -130,7 +134,10 @@ SceneSpec make_tabletop_scene(const std::vector<std::pair<std::string, TriangleM
     o.mesh_O = mesh;
     o.color = default_color(n);
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
-    for (const auto& v : o.mesh_O.vertices) { lo = lo.cwiseMin(v); hi = hi.cwiseMax(v); }
+    for (const auto& v : o.mesh_O.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
     // Base on the table, footprint centred (the sample objects already are).
     const Eigen::Vector3f shift(-0.5f * (lo.x() + hi.x()), -0.5f * (lo.y() + hi.y()), -lo.z());
     if (shift.norm() > 1e-6f) o.mesh_O.transform(Eigen::Isometry3f(Eigen::Translation3f(shift)));
@@ -146,15 +153,16 @@ SceneSpec make_tabletop_scene(const std::vector<std::pair<std::string, TriangleM
   for (std::size_t k = 0; k < s.objects.size(); ++k) {
     auto& o = s.objects[k];
     o.X_WO = Eigen::Translation3f(0.f, y + 0.5f * widths[k], 0.f) *
-             Eigen::AngleAxisf(static_cast<float>((view.object_yaw_deg + 37.0 * k) * M_PI / 180.0), Eigen::Vector3f::UnitZ());
+             Eigen::AngleAxisf(static_cast<float>((view.object_yaw_deg + 37.0 * k) * M_PI / 180.0),
+                               Eigen::Vector3f::UnitZ());
     y += widths[k] + 0.04f;
   }
   const Eigen::Vector3f target(0.f, 0.f, 0.5f * top);
   const double el = view.elevation_deg * M_PI / 180.0, az = view.azimuth_deg * M_PI / 180.0;
-  const Eigen::Vector3f eye = target + static_cast<float>(view.distance_m) *
-                                           Eigen::Vector3f(static_cast<float>(-std::cos(el) * std::cos(az)),
-                                                           static_cast<float>(-std::cos(el) * std::sin(az)),
-                                                           static_cast<float>(std::sin(el)));
+  const Eigen::Vector3f eye =
+      target + static_cast<float>(view.distance_m) * Eigen::Vector3f(static_cast<float>(-std::cos(el) * std::cos(az)),
+                                                                     static_cast<float>(-std::cos(el) * std::sin(az)),
+                                                                     static_cast<float>(std::sin(el)));
   s.X_WC = look_at(eye, target);
   return s;
 }
@@ -174,8 +182,8 @@ Rendering render(const SceneSpec& spec) {
     Surface bg;
     bg.label = 0;
     bg.color = {90, 90, 100};
-    add_grid(bg.mesh_W, {-3.f, -3.f, -0.75f}, {6.f, 0, 0}, {0, 6.f, 0}, 30, 30);           // floor
-    add_grid(bg.mesh_W, {1.2f, -3.f, -0.75f}, {0, 6.f, 0}, {0, 0, 3.f}, 30, 15);           // wall behind
+    add_grid(bg.mesh_W, {-3.f, -3.f, -0.75f}, {6.f, 0, 0}, {0, 6.f, 0}, 30, 30);  // floor
+    add_grid(bg.mesh_W, {1.2f, -3.f, -0.75f}, {0, 6.f, 0}, {0, 0, 3.f}, 30, 15);  // wall behind
     surfaces.push_back(std::move(bg));
   }
   for (std::size_t k = 0; k < spec.objects.size(); ++k) {

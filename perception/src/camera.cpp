@@ -25,7 +25,7 @@ CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const s
   K.height = h;
   if (!K.valid())
     throw Error(ErrorKind::kBadInput, path + ": camera matrix has non-positive focal lengths (fx=" +
-                                         std::to_string(K.fx) + ", fy=" + std::to_string(K.fy) + ")");
+                                          std::to_string(K.fx) + ", fy=" + std::to_string(K.fy) + ")");
   return K;
 }
 
@@ -52,7 +52,10 @@ CameraIntrinsics load_opencv(const std::string& path) {
   if (w == 0 && !fs["imageSize"].empty()) {
     std::vector<int> size;
     fs["imageSize"] >> size;
-    if (size.size() == 2) { w = size[0]; h = size[1]; }
+    if (size.size() == 2) {
+      w = size[0];
+      h = size[1];
+    }
   }
   return from_matrix(k, w, h, path);
 }
@@ -74,12 +77,17 @@ CameraIntrinsics load_ros(const std::string& path) {
     else if (root["k"])
       k = root["k"].as<std::vector<double>>();
     else
-      throw Error(ErrorKind::kBadInput, path + ": expected 'camera_matrix: {data: [...]}' (ROS camera_info) or 'K'/'k', found neither");
+      throw Error(ErrorKind::kBadInput,
+                  path + ": expected 'camera_matrix: {data: [...]}' (ROS camera_info) or 'K'/'k', found neither");
     int w = 0, h = 0;
-    if (root["image_width"]) w = root["image_width"].as<int>();
-    else if (root["width"]) w = root["width"].as<int>();
-    if (root["image_height"]) h = root["image_height"].as<int>();
-    else if (root["height"]) h = root["height"].as<int>();
+    if (root["image_width"])
+      w = root["image_width"].as<int>();
+    else if (root["width"])
+      w = root["width"].as<int>();
+    if (root["image_height"])
+      h = root["image_height"].as<int>();
+    else if (root["height"])
+      h = root["height"].as<int>();
     return from_matrix(k, w, h, path);
   } catch (const YAML::Exception& e) {
     throw Error(ErrorKind::kBadInput, path + ": malformed camera_info entry: " + e.what());
@@ -105,22 +113,24 @@ void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, c
       << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << K.fx << ", 0, " << K.cx << ", 0, " << K.fy << ", "
       << K.cy << ", 0, 0, 1]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
       << "  data: [0, 0, 0, 0, 0]\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
-      << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << K.fx << ", 0, " << K.cx << ", 0, 0, " << K.fy
-      << ", " << K.cy << ", 0, 0, 0, 1, 0]\n";
+      << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << K.fx << ", 0, " << K.cx << ", 0, 0, " << K.fy << ", "
+      << K.cy << ", 0, 0, 0, 1, 0]\n";
   if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write camera_info YAML");
 }
 
 Cloud depth_to_cloud(const DepthImage& depth, const CameraIntrinsics& K, const RgbImage* rgb) {
-  if (!K.valid()) throw Error(ErrorKind::kBadInput, "depth image given without valid intrinsics (use --intrinsics or --fx --fy --cx --cy)");
+  if (!K.valid())
+    throw Error(ErrorKind::kBadInput,
+                "depth image given without valid intrinsics (use --intrinsics or --fx --fy --cx --cy)");
   if (K.width > 0 && K.height > 0 && (K.width != depth.width || K.height != depth.height))
-    throw Error(ErrorKind::kBadInput, "depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
-                                         " but the intrinsics are for " + std::to_string(K.width) + "x" +
-                                         std::to_string(K.height));
+    throw Error(ErrorKind::kBadInput, "depth image is " + std::to_string(depth.width) + "x" +
+                                          std::to_string(depth.height) + " but the intrinsics are for " +
+                                          std::to_string(K.width) + "x" + std::to_string(K.height));
   const bool colour = rgb && !rgb->empty();
   if (colour && (rgb->width != depth.width || rgb->height != depth.height))
-    throw Error(ErrorKind::kBadInput, "colour image is " + std::to_string(rgb->width) + "x" + std::to_string(rgb->height) +
-                                         " but the depth image is " + std::to_string(depth.width) + "x" +
-                                         std::to_string(depth.height));
+    throw Error(ErrorKind::kBadInput, "colour image is " + std::to_string(rgb->width) + "x" +
+                                          std::to_string(rgb->height) + " but the depth image is " +
+                                          std::to_string(depth.width) + "x" + std::to_string(depth.height));
   Cloud c;
   c.width = depth.width;
   c.height = depth.height;
@@ -135,7 +145,8 @@ Cloud depth_to_cloud(const DepthImage& depth, const CameraIntrinsics& K, const R
         c.points[i] = Eigen::Vector3f(nan, nan, nan);
         continue;
       }
-      c.points[i] = Eigen::Vector3f(static_cast<float>((u - K.cx) * z / K.fx), static_cast<float>((v - K.cy) * z / K.fy), z);
+      c.points[i] =
+          Eigen::Vector3f(static_cast<float>((u - K.cx) * z / K.fx), static_cast<float>((v - K.cy) * z / K.fy), z);
     }
   return c;
 }
@@ -155,8 +166,14 @@ std::optional<CameraIntrinsics> estimate_intrinsics(const Cloud& c) {
       const Eigen::Vector3f& p = c.points[static_cast<std::size_t>(v) * c.width + u];
       if (!is_finite(p) || p.z() <= 0) continue;
       const double a = p.x() / p.z(), b = p.y() / p.z();
-      su += u; suu += double(u) * u; sx += a; sux += u * a;
-      sv += v; svv += double(v) * v; sy += b; svy += v * b;
+      su += u;
+      suu += double(u) * u;
+      sx += a;
+      sux += u * a;
+      sv += v;
+      svv += double(v) * v;
+      sy += b;
+      svy += v * b;
       ++n;
     }
   if (n < 10) return std::nullopt;

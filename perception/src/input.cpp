@@ -12,12 +12,16 @@ LoadedInput load_input(const InputSpec& spec) {
     CameraIntrinsics K;
     if (spec.intrinsics) {
       K = *spec.intrinsics;
-      if (K.width == 0) { K.width = depth.width; K.height = depth.height; }
+      if (K.width == 0) {
+        K.width = depth.width;
+        K.height = depth.height;
+      }
     } else if (!spec.intrinsics_path.empty()) {
       K = load_intrinsics(spec.intrinsics_path);
     } else {
-      throw Error(ErrorKind::kBadInput, spec.path + ": a depth image needs camera intrinsics: give --intrinsics "
-                                                   "camera_info.yaml or --fx --fy --cx --cy");
+      throw Error(ErrorKind::kBadInput, spec.path +
+                                            ": a depth image needs camera intrinsics: give --intrinsics "
+                                            "camera_info.yaml or --fx --fy --cx --cy");
     }
     if (!spec.rgb_path.empty()) in.rgb = load_rgb_image(spec.rgb_path);
     in.cloud = depth_to_cloud(depth, K, in.rgb.empty() ? nullptr : &in.rgb);
@@ -31,8 +35,8 @@ LoadedInput load_input(const InputSpec& spec) {
         in.rgb = load_rgb_image(spec.rgb_path);
         if (in.rgb.width != in.cloud.width || in.rgb.height != in.cloud.height)
           throw Error(ErrorKind::kBadInput, spec.rgb_path + ": colour image is " + std::to_string(in.rgb.width) + "x" +
-                                               std::to_string(in.rgb.height) + " but the organized cloud is " +
-                                               std::to_string(in.cloud.width) + "x" + std::to_string(in.cloud.height));
+                                                std::to_string(in.rgb.height) + " but the organized cloud is " +
+                                                std::to_string(in.cloud.width) + "x" + std::to_string(in.cloud.height));
       } else if (in.cloud.has_colors()) {
         in.rgb.width = in.cloud.width;
         in.rgb.height = in.cloud.height;

@@ -12,16 +12,13 @@ namespace graspga {
 
 void check_readable_file(const std::string& path, const std::string& what) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw Error(ErrorKind::kBadInput, path + ": " + what + " not found");
+  if (::stat(path.c_str(), &st) != 0) throw Error(ErrorKind::kBadInput, path + ": " + what + " not found");
   if (S_ISDIR(st.st_mode))
     throw Error(ErrorKind::kBadInput, path + ": expected a " + what + " file, found a directory");
-  if (!S_ISREG(st.st_mode))
-    throw Error(ErrorKind::kBadInput, path + ": expected a regular " + what + " file");
+  if (!S_ISREG(st.st_mode)) throw Error(ErrorKind::kBadInput, path + ": expected a regular " + what + " file");
   if (::access(path.c_str(), R_OK) != 0)
     throw Error(ErrorKind::kBadInput, path + ": " + what + " is not readable (permissions)");
-  if (st.st_size == 0)
-    throw Error(ErrorKind::kBadInput, path + ": " + what + " is empty (0 bytes)");
+  if (st.st_size == 0) throw Error(ErrorKind::kBadInput, path + ": " + what + " is empty (0 bytes)");
 }
 
 InputKind input_kind(const std::string& path) {
@@ -30,9 +27,8 @@ InputKind input_kind(const std::string& path) {
   if (ext == ".pcd") return InputKind::kPcd;
   if (ext == ".ply") return InputKind::kPly;
   if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".exr") return InputKind::kDepthImage;
-  throw Error(ErrorKind::kBadInput,
-              path + ": unknown input type '" + ext +
-                  "' (expected .pcd or .ply cloud, or a .png/.tif/.tiff/.exr depth image)");
+  throw Error(ErrorKind::kBadInput, path + ": unknown input type '" + ext +
+                                        "' (expected .pcd or .ply cloud, or a .png/.tif/.tiff/.exr depth image)");
 }
 
 }  // namespace graspga

@@ -14,11 +14,14 @@ namespace {
 
 std::string describe(const cv::Mat& m) {
   const int depth = m.depth();
-  const char* d = depth == CV_8U ? "8-bit unsigned" : depth == CV_16U ? "16-bit unsigned"
-                : depth == CV_16S ? "16-bit signed" : depth == CV_32F ? "32-bit float"
-                : depth == CV_64F ? "64-bit float" : "other";
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + ", " + d + ", " +
-         std::to_string(m.channels()) + " channel(s)";
+  const char* d = depth == CV_8U    ? "8-bit unsigned"
+                  : depth == CV_16U ? "16-bit unsigned"
+                  : depth == CV_16S ? "16-bit signed"
+                  : depth == CV_32F ? "32-bit float"
+                  : depth == CV_64F ? "64-bit float"
+                                    : "other";
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + ", " + d + ", " + std::to_string(m.channels()) +
+         " channel(s)";
 }
 
 cv::Mat read_image(const std::string& path, int flags, const std::string& what) {
@@ -34,7 +37,8 @@ cv::Mat read_image(const std::string& path, int flags, const std::string& what) 
     throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + ": " + e.what());
   }
   if (m.empty())
-    throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + " (not an image OpenCV can read, or truncated)");
+    throw Error(ErrorKind::kBadInput,
+                path + ": cannot decode " + what + " (not an image OpenCV can read, or truncated)");
   return m;
 }
 
@@ -55,7 +59,9 @@ DepthImage load_depth_image(const std::string& path, double units_per_m) {
     throw Error(ErrorKind::kUsage, "--depth-scale must be > 0 (units per metre), got " + std::to_string(units_per_m));
   cv::Mat m = read_image(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, "depth image");
   if (m.channels() != 1)
-    throw Error(ErrorKind::kBadInput, path + ": expected a single-channel depth image (16-bit unsigned or 32-bit float), found " + describe(m) + " (a colour image? pass it with --rgb)");
+    throw Error(ErrorKind::kBadInput,
+                path + ": expected a single-channel depth image (16-bit unsigned or 32-bit float), found " +
+                    describe(m) + " (a colour image? pass it with --rgb)");
   DepthImage out;
   out.width = m.cols;
   out.height = m.rows;
@@ -72,8 +78,9 @@ DepthImage load_depth_image(const std::string& path, double units_per_m) {
         out.depth_m[static_cast<std::size_t>(v) * m.cols + u] = std::isfinite(z) && z > 0 ? z : 0.f;
       }
   } else {
-    throw Error(ErrorKind::kBadInput, path + ": expected a 16-bit unsigned or 32-bit float depth image, found " + describe(m) +
-                                         (m.depth() == CV_8U ? " (8-bit images cannot hold depth: is this the colour image?)" : ""));
+    throw Error(ErrorKind::kBadInput,
+                path + ": expected a 16-bit unsigned or 32-bit float depth image, found " + describe(m) +
+                    (m.depth() == CV_8U ? " (8-bit images cannot hold depth: is this the colour image?)" : ""));
   }
   return out;
 }
@@ -117,7 +124,7 @@ void save_rgb_png(const std::string& path, const RgbImage& image) {
 void save_label_png(const std::string& path, int width, int height, const std::vector<std::uint16_t>& labels) {
   if (labels.size() != static_cast<std::size_t>(width) * height)
     throw std::invalid_argument("save_label_png: expected " + std::to_string(width * height) + " labels, got " +
-                                         std::to_string(labels.size()));
+                                std::to_string(labels.size()));
   cv::Mat m(height, width, CV_16UC1);
   std::memcpy(m.data, labels.data(), labels.size() * sizeof(std::uint16_t));
   write_image(path, m);

@@ -33,15 +33,42 @@ const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& blob, const char
 
 double read_scalar(const std::uint8_t* p, std::uint8_t datatype) {
   switch (datatype) {
-    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
-    case pcl::PCLPointField::INT8: return static_cast<double>(*reinterpret_cast<const std::int8_t*>(p));
-    case pcl::PCLPointField::UINT8: return static_cast<double>(*p);
-    case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    default: return std::numeric_limits<double>::quiet_NaN();
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    case pcl::PCLPointField::INT8:
+      return static_cast<double>(*reinterpret_cast<const std::int8_t*>(p));
+    case pcl::PCLPointField::UINT8:
+      return static_cast<double>(*p);
+    case pcl::PCLPointField::INT16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
   }
 }
 
@@ -54,12 +81,15 @@ Cloud blob_to_cloud(const pcl::PCLPointCloud2& blob, const std::string& path) {
   const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
   if (blob.data.size() < n * blob.point_step)
     throw Error(ErrorKind::kBadInput, path + ": truncated: header declares " + std::to_string(n) +
-                                         " points, data holds " +
-                                         std::to_string(blob.point_step ? blob.data.size() / blob.point_step : 0));
+                                          " points, data holds " +
+                                          std::to_string(blob.point_step ? blob.data.size() / blob.point_step : 0));
   Cloud cloud;
   cloud.width = static_cast<int>(blob.width);
   cloud.height = static_cast<int>(blob.height);
-  if (cloud.height <= 1) { cloud.height = 1; cloud.width = static_cast<int>(n); }
+  if (cloud.height <= 1) {
+    cloud.height = 1;
+    cloud.width = static_cast<int>(n);
+  }
   cloud.points.resize(n);
   const auto* nx = find_field(blob, "normal_x");
   const auto* ny = find_field(blob, "normal_y");
@@ -68,9 +98,9 @@ Cloud blob_to_cloud(const pcl::PCLPointCloud2& blob, const std::string& path) {
   const auto* frgb = find_field(blob, "rgb");
   if (!frgb) frgb = find_field(blob, "rgba");
   // A 4-byte rgb field (float or integer typed) packs 0x00RRGGBB; anything else is ignored.
-  const bool colors = frgb && (frgb->datatype == pcl::PCLPointField::FLOAT32 ||
-                               frgb->datatype == pcl::PCLPointField::UINT32 ||
-                               frgb->datatype == pcl::PCLPointField::INT32);
+  const bool colors =
+      frgb && (frgb->datatype == pcl::PCLPointField::FLOAT32 || frgb->datatype == pcl::PCLPointField::UINT32 ||
+               frgb->datatype == pcl::PCLPointField::INT32);
   if (normals) cloud.normals.resize(n);
   if (colors) cloud.colors.resize(n);
   bool any_color = false;
@@ -87,8 +117,7 @@ Cloud blob_to_cloud(const pcl::PCLPointCloud2& blob, const std::string& path) {
       std::uint32_t packed;
       std::memcpy(&packed, base + frgb->offset, 4);
       cloud.colors[i] = {static_cast<std::uint8_t>((packed >> 16) & 0xff),
-                         static_cast<std::uint8_t>((packed >> 8) & 0xff),
-                         static_cast<std::uint8_t>(packed & 0xff)};
+                         static_cast<std::uint8_t>((packed >> 8) & 0xff), static_cast<std::uint8_t>(packed & 0xff)};
       any_color = any_color || (packed & 0xffffff) != 0;
     }
   }
@@ -140,8 +169,8 @@ template <typename PointT>
 void write_pcd(const std::string& path, const pcl::PointCloud<PointT>& cloud) {
   QuietPcl quiet;
   // PCL's compressed writer refuses an empty cloud; ASCII writes a valid empty file.
-  const int rc = cloud.empty() ? pcl::io::savePCDFileASCII(path, cloud)
-                               : pcl::io::savePCDFileBinaryCompressed(path, cloud);
+  const int rc =
+      cloud.empty() ? pcl::io::savePCDFileASCII(path, cloud) : pcl::io::savePCDFileBinaryCompressed(path, cloud);
   if (rc != 0) throw Error(ErrorKind::kOutput, path + ": cannot write PCD file");
 }
 
@@ -163,8 +192,7 @@ Cloud load_cloud(const std::string& path) {
     } catch (const std::exception& e) {
       throw Error(ErrorKind::kBadInput, path + ": malformed PCD: " + e.what());
     }
-    if (rc != 0)
-      throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
+    if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
   } else if (kind == InputKind::kPly) {
     if (read_head(path, 3) != "ply")
       throw Error(ErrorKind::kBadInput, path + ": not a PLY file (expected the magic word 'ply')");
@@ -177,7 +205,8 @@ Cloud load_cloud(const std::string& path) {
     }
     if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PLY");
   } else {
-    throw Error(ErrorKind::kBadInput, path + ": expected a .pcd or .ply cloud, found an image (use it as a depth image)");
+    throw Error(ErrorKind::kBadInput,
+                path + ": expected a .pcd or .ply cloud, found an image (use it as a depth image)");
   }
   return blob_to_cloud(blob, path);
 }
@@ -185,15 +214,19 @@ Cloud load_cloud(const std::string& path) {
 void save_cloud_pcd(const std::string& path, const Cloud& c) {
   if (c.has_colors() && c.has_normals()) {
     pcl::PointCloud<pcl::PointXYZRGBNormal> out;
-    fill_xyz(out, c); fill_rgb(out, c); fill_normals(out, c);
+    fill_xyz(out, c);
+    fill_rgb(out, c);
+    fill_normals(out, c);
     write_pcd(path, out);
   } else if (c.has_colors()) {
     pcl::PointCloud<pcl::PointXYZRGBA> out;
-    fill_xyz(out, c); fill_rgb(out, c);
+    fill_xyz(out, c);
+    fill_rgb(out, c);
     write_pcd(path, out);
   } else if (c.has_normals()) {
     pcl::PointCloud<pcl::PointNormal> out;
-    fill_xyz(out, c); fill_normals(out, c);
+    fill_xyz(out, c);
+    fill_normals(out, c);
     write_pcd(path, out);
   } else {
     pcl::PointCloud<pcl::PointXYZ> out;
@@ -204,8 +237,8 @@ void save_cloud_pcd(const std::string& path, const Cloud& c) {
 
 void save_labeled_pcd(const std::string& path, const Cloud& c, const std::vector<std::uint16_t>& labels) {
   if (labels.size() != c.size())
-    throw std::invalid_argument("save_labeled_pcd: expected " + std::to_string(c.size()) +
-                                         " labels, got " + std::to_string(labels.size()));
+    throw std::invalid_argument("save_labeled_pcd: expected " + std::to_string(c.size()) + " labels, got " +
+                                std::to_string(labels.size()));
   pcl::PointCloud<pcl::PointXYZL> out;
   fill_xyz(out, c);
   for (std::size_t i = 0; i < c.size(); ++i) out[i].label = labels[i];

@@ -25,7 +25,10 @@ RgbImage draw_label_overlay(const LoadedInput& input, const std::vector<std::uin
   } else {  // grey depth: near bright, far dark, invalid black
     float zmin = 1e9f, zmax = 0;
     for (const auto& p : c.points)
-      if (is_finite(p)) { zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z()); }
+      if (is_finite(p)) {
+        zmin = std::min(zmin, p.z());
+        zmax = std::max(zmax, p.z());
+      }
     const float span = std::max(1e-3f, zmax - zmin);
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
@@ -34,7 +37,7 @@ RgbImage draw_label_overlay(const LoadedInput& input, const std::vector<std::uin
         img.at<cv::Vec3b>(v, u) = cv::Vec3b(g, g, g);
       }
   }
-  static const cv::Vec3b palette[] = {{230, 60, 60}, {60, 200, 60}, {240, 200, 40}, {200, 60, 220},
+  static const cv::Vec3b palette[] = {{230, 60, 60},  {60, 200, 60},  {240, 200, 40}, {200, 60, 220},
                                       {40, 220, 220}, {250, 130, 30}, {140, 90, 250}, {250, 250, 250}};
   int max_label = 0;
   for (auto l : labels) max_label = std::max<int>(max_label, l);
@@ -58,7 +61,8 @@ RgbImage draw_label_overlay(const LoadedInput& input, const std::vector<std::uin
     if (!seen[static_cast<std::size_t>(l)]) continue;
     const bool target = l - 2 == target_id;
     const cv::Vec3b col = palette[(l - 2) % 8];
-    cv::rectangle(img, boxes[l], target ? cv::Scalar(255, 255, 255) : cv::Scalar(col[0], col[1], col[2]), target ? 2 : 1);
+    cv::rectangle(img, boxes[l], target ? cv::Scalar(255, 255, 255) : cv::Scalar(col[0], col[1], col[2]),
+                  target ? 2 : 1);
     const std::string text = "object " + std::to_string(l - 2) + (target ? " (target)" : "");
     cv::putText(img, text, cv::Point(boxes[l].x, std::max(12, boxes[l].y - 4)), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(255, 255, 255), 1, cv::LINE_AA);

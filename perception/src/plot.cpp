@@ -10,8 +10,8 @@
 
 namespace graspga {
 
-void save_line_plot(const std::string& path, const std::string& title, const std::string& xlabel, const std::string& ylabel,
-                    const std::vector<PlotSeries>& series, double ymax) {
+void save_line_plot(const std::string& path, const std::string& title, const std::string& xlabel,
+                    const std::string& ylabel, const std::vector<PlotSeries>& series, double ymax) {
   const int W = 900, H = 560, L = 80, R = 20, T = 40, B = 60;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   double xmax = 0, ylargest = 0;
@@ -31,7 +31,8 @@ void save_line_plot(const std::string& path, const std::string& title, const std
     std::snprintf(buf, sizeof buf, "%.3g", y);
     cv::putText(img, buf, {8, py(y) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     std::snprintf(buf, sizeof buf, "%.3g", x);
-    cv::putText(img, buf, {px(x) - 20, H - B + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, buf, {px(x) - 20, H - B + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
   }
   for (std::size_t s = 0; s < series.size(); ++s) {
     const auto& ser = series[s];

@@ -34,7 +34,8 @@ class CellIndex {
     for (std::size_t i = 0; i < n; ++i) key[i] = linear(coords(in[i]));
     order_.resize(n);
     for (std::size_t i = 0; i < n; ++i) order_[i] = static_cast<int>(i);
-    std::sort(order_.begin(), order_.end(), [&](int a, int b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+    std::sort(order_.begin(), order_.end(),
+              [&](int a, int b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
     if (dense_) start_.assign(static_cast<std::size_t>(total), 0);
     for (std::size_t b = 0; b < n;) {
       std::size_t e = b;
@@ -124,7 +125,11 @@ PclCloud::Ptr statistical_outlier_removal(const PclCloud& in, int k, double mul,
   double sum = 0, sum2 = 0;
   std::size_t valid = 0;
   for (float d : mean_dist)
-    if (std::isfinite(d)) { sum += d; sum2 += double(d) * d; ++valid; }
+    if (std::isfinite(d)) {
+      sum += d;
+      sum2 += double(d) * d;
+      ++valid;
+    }
   if (valid == 0) return out;
   const double mean = sum / static_cast<double>(valid);
   const double var = std::max(0.0, sum2 / static_cast<double>(valid) - mean * mean);
@@ -150,12 +155,12 @@ PclCloud::Ptr preprocess_pcl(const Cloud& input, const PreprocessParams& params)
     cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   }
   if (finite == 0)
-    throw Error(ErrorKind::kEmptyCloud, "the cloud has no finite point (" + std::to_string(input.size()) +
-                                           " points, all NaN or infinite)");
+    throw Error(ErrorKind::kEmptyCloud,
+                "the cloud has no finite point (" + std::to_string(input.size()) + " points, all NaN or infinite)");
   if (cloud->empty())
     throw Error(ErrorKind::kEmptyCloud, "no point left after the workspace crop (" + std::to_string(finite) +
-                                           " finite points, none within --max-range " +
-                                           std::to_string(params.max_range_m) + " m / the crop box)");
+                                            " finite points, none within --max-range " +
+                                            std::to_string(params.max_range_m) + " m / the crop box)");
   if (params.voxel_leaf_m > 0) {
     pcl::VoxelGrid<pcl::PointXYZ> grid;
     const float leaf = static_cast<float>(params.voxel_leaf_m);

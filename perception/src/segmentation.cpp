@@ -26,9 +26,7 @@ namespace {
 using detail::PclCloud;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 struct PlaneCandidate {
   Plane plane;
@@ -51,7 +49,8 @@ std::optional<PlaneCandidate> fit_plane(const PclCloud::Ptr& cloud, const PlaneP
   c.inliers = std::make_shared<pcl::PointIndices>();
   pcl::ModelCoefficients coeffs;
   seg.segment(*c.inliers, coeffs);
-  if (c.inliers->indices.size() < std::max<std::size_t>(min_inliers, 3) || coeffs.values.size() != 4) return std::nullopt;
+  if (c.inliers->indices.size() < std::max<std::size_t>(min_inliers, 3) || coeffs.values.size() != 4)
+    return std::nullopt;
   Eigen::Vector3f n(coeffs.values[0], coeffs.values[1], coeffs.values[2]);
   float d = coeffs.values[3];
   const float norm = n.norm();
@@ -87,7 +86,8 @@ PclCloud::Ptr largest_connected_part(const PclCloud& cloud, const pcl::PointIndi
   Eigen::Vector2i lo(INT32_MAX, INT32_MAX), hi(INT32_MIN, INT32_MIN);
   for (int i : inliers.indices) {
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
-    const Eigen::Vector2i c(static_cast<int>(std::floor(p.dot(e1) / cell)), static_cast<int>(std::floor(p.dot(e2) / cell)));
+    const Eigen::Vector2i c(static_cast<int>(std::floor(p.dot(e1) / cell)),
+                            static_cast<int>(std::floor(p.dot(e2) / cell)));
     coords.push_back(c);
     lo = lo.cwiseMin(c);
     hi = hi.cwiseMax(c);
@@ -237,8 +237,9 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
     obj.height_m = phi.z();
     out.objects.push_back(std::move(obj));
   }
-  std::stable_sort(out.objects.begin(), out.objects.end(),
-                   [](const ObjectSegment& a, const ObjectSegment& b) { return a.points_C.size() > b.points_C.size(); });
+  std::stable_sort(out.objects.begin(), out.objects.end(), [](const ObjectSegment& a, const ObjectSegment& b) {
+    return a.points_C.size() > b.points_C.size();
+  });
   for (std::size_t k = 0; k < out.objects.size(); ++k) out.objects[k].id = static_cast<int>(k);
   return out;
 }
@@ -354,8 +355,7 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   scene.filtered_point_count = cloud->size();
   scene.times.preprocess_ms = ms_since(t0);
   const double leaf = params.preprocess.voxel_leaf_m;
-  const double tolerance =
-      params.cluster.tolerance_m > 0 ? params.cluster.tolerance_m : (leaf > 0 ? 2.5 * leaf : 0.01);
+  const double tolerance = params.cluster.tolerance_m > 0 ? params.cluster.tolerance_m : (leaf > 0 ? 2.5 * leaf : 0.01);
   const std::size_t min_inliers =
       static_cast<std::size_t>(params.plane.min_inlier_fraction * static_cast<double>(cloud->size()));
 
@@ -384,8 +384,8 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     ClusterOutcome o = find_objects(cloud, full, params, tolerance);
     scene.times.cluster_ms += ms_since(t2);
     tried += (tried.empty() ? "" : "; ") + std::to_string(full.plane.inlier_count) + " inliers, " +
-             std::to_string(o.above_points) + " points above, " + std::to_string(o.clusters_total) +
-             " clusters, " + std::to_string(o.objects.size()) + " standing on it within the size bounds";
+             std::to_string(o.above_points) + " points above, " + std::to_string(o.clusters_total) + " clusters, " +
+             std::to_string(o.objects.size()) + " standing on it within the size bounds";
     if (!chosen) {  // keep the largest plane for the error message and fallback
       chosen = full;
       outcome = o;
@@ -407,27 +407,31 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   if (!chosen) {
     std::size_t behind = 0;
     for (const auto& q : *cloud) behind += q.z < 0;
-    const std::string hint = 2 * behind > cloud->size()
-                                 ? "; most points have z < 0: this cloud is not in the camera optical frame (z forward), "
-                                   "give the table's up direction in its frame with --up"
-                                 : "";
+    const std::string hint =
+        2 * behind > cloud->size()
+            ? "; most points have z < 0: this cloud is not in the camera optical frame (z forward), "
+              "give the table's up direction in its frame with --up"
+            : "";
     throw Error(ErrorKind::kNoPlane,
                 "no support plane: no plane within " + std::to_string(static_cast<int>(params.plane.max_angle_deg)) +
-                    " deg of the up direction holds " + std::to_string(static_cast<int>(100 * params.plane.min_inlier_fraction)) +
-                    "% of the " + std::to_string(cloud->size()) +
-                    " filtered points (is the camera looking down at a table? see --up, --plane-angle, --max-range)" + hint);
+                    " deg of the up direction holds " +
+                    std::to_string(static_cast<int>(100 * params.plane.min_inlier_fraction)) + "% of the " +
+                    std::to_string(cloud->size()) +
+                    " filtered points (is the camera looking down at a table? see --up, --plane-angle, --max-range)" +
+                    hint);
   }
   scene.plane = chosen->plane;
   scene.table_hull_C = outcome.hull_C;
   if (outcome.objects.empty())
-    throw Error(ErrorKind::kNoObject, "a support plane was found but no object on it (" + tried +
-                                         "; size bounds " + std::to_string(params.cluster.min_extent_m) + ".." +
-                                         std::to_string(params.cluster.max_extent_m) + " m, at least " +
-                                         std::to_string(params.cluster.min_points) + " points)");
+    throw Error(ErrorKind::kNoObject, "a support plane was found but no object on it (" + tried + "; size bounds " +
+                                          std::to_string(params.cluster.min_extent_m) + ".." +
+                                          std::to_string(params.cluster.max_extent_m) + " m, at least " +
+                                          std::to_string(params.cluster.min_points) + " points)");
   scene.objects = std::move(outcome.objects);
 
   auto t3 = Clock::now();
-  const double radius = params.cluster.normal_radius_m > 0 ? params.cluster.normal_radius_m : (leaf > 0 ? 3 * leaf : 0.015);
+  const double radius =
+      params.cluster.normal_radius_m > 0 ? params.cluster.normal_radius_m : (leaf > 0 ? 3 * leaf : 0.015);
   for (auto& obj : scene.objects) estimate_normals(obj, radius);
   scene.times.normals_ms = ms_since(t3);
 
@@ -452,16 +456,16 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
     case Mode::kIndex:
       if (sel.index < 0 || sel.index >= static_cast<int>(scene.objects.size()))
         throw Error(ErrorKind::kUsage, "--object " + std::to_string(sel.index) + ": only " +
-                                          std::to_string(scene.objects.size()) + " object(s) found (ids 0.." +
-                                          std::to_string(scene.objects.size() - 1) + ")");
+                                           std::to_string(scene.objects.size()) + " object(s) found (ids 0.." +
+                                           std::to_string(scene.objects.size() - 1) + ")");
       return sel.index;
     case Mode::kPixel: {
       if (!input.organized())
         throw Error(ErrorKind::kUsage, "--object-pixel needs an organized cloud or a depth image");
       if (sel.pixel_u < 0 || sel.pixel_v < 0 || sel.pixel_u >= input.width || sel.pixel_v >= input.height)
-        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
-                                          " is outside the " + std::to_string(input.width) + "x" +
-                                          std::to_string(input.height) + " image");
+        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," +
+                                           std::to_string(sel.pixel_v) + " is outside the " +
+                                           std::to_string(input.width) + "x" + std::to_string(input.height) + " image");
       // The pixel itself, else the nearest object pixel within 10 px.
       int best = -1;
       long best_d2 = 101;
@@ -477,8 +481,8 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
           }
         }
       if (best < 0)
-        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
-                                          ": no object within 10 px of that pixel");
+        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," +
+                                           std::to_string(sel.pixel_v) + ": no object within 10 px of that pixel");
       return best;
     }
   }

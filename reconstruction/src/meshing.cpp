@@ -64,8 +64,12 @@ TriangleMesh mesh_points(const std::vector<Eigen::Vector3f>& points, const std::
     auto cloud = std::make_shared<pcl::PointCloud<pcl::PointNormal>>();
     for (std::size_t i = 0; i < points.size(); ++i) {
       pcl::PointNormal q;
-      q.x = points[i].x(); q.y = points[i].y(); q.z = points[i].z();
-      q.normal_x = normals[i].x(); q.normal_y = normals[i].y(); q.normal_z = normals[i].z();
+      q.x = points[i].x();
+      q.y = points[i].y();
+      q.z = points[i].z();
+      q.normal_x = normals[i].x();
+      q.normal_y = normals[i].y();
+      q.normal_z = normals[i].z();
       cloud->push_back(q);
     }
     pcl::PolygonMesh pm;

@@ -107,7 +107,8 @@ bool fit_round_axis(const std::vector<Eigen::Vector3f>& pts, std::size_t n_obs, 
     }
     const double rms = std::sqrt(ss / static_cast<double>(q.size()));
     mean_e1 /= static_cast<double>(q.size());
-    if (r < 0.008 || r > 0.15 || rms > 0.0015 + 0.03 * r || o.x() <= mean_e1 || amax - amin < 70.0 * M_PI / 180.0) continue;
+    if (r < 0.008 || r > 0.15 || rms > 0.0015 + 0.03 * r || o.x() <= mean_e1 || amax - amin < 70.0 * M_PI / 180.0)
+      continue;
     fits.push_back({o.cast<float>(), q.size()});
   }
   std::size_t counted = 0;
@@ -255,7 +256,8 @@ struct ConvexColumns {
   explicit ConvexColumns(const TriangleMesh& hull) {
     for (const auto& t : hull.triangles) {
       const Eigen::Vector3f& a = hull.vertices[static_cast<std::size_t>(t[0])];
-      const Eigen::Vector3f n = (hull.vertices[static_cast<std::size_t>(t[1])] - a).cross(hull.vertices[static_cast<std::size_t>(t[2])] - a);
+      const Eigen::Vector3f n =
+          (hull.vertices[static_cast<std::size_t>(t[1])] - a).cross(hull.vertices[static_cast<std::size_t>(t[2])] - a);
       if (n.norm() < 1e-12f) continue;
       planes.emplace_back(n.normalized(), a);
     }
@@ -266,8 +268,10 @@ struct ConvexColumns {
     for (const auto& [n, a] : planes) {
       if (std::abs(n.z()) < 1e-6f) continue;  // a vertical facet bounds x, y only
       const float z = a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
-      if (n.z() > 0) hi = std::min(hi, z);
-      else lo = std::max(lo, z);
+      if (n.z() > 0)
+        hi = std::min(hi, z);
+      else
+        lo = std::max(lo, z);
     }
     return {lo, hi};
   }
@@ -305,7 +309,8 @@ TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int se
     int a = 1, b = 1;  // nearest non-empty sectors before and after
     while (reach[static_cast<std::size_t>((j - a + S) % S)] <= 0) ++a;
     while (reach[static_cast<std::size_t>((j + b) % S)] <= 0) ++b;
-    const float ra = reach[static_cast<std::size_t>((j - a + S) % S)], rb = reach[static_cast<std::size_t>((j + b) % S)];
+    const float ra = reach[static_cast<std::size_t>((j - a + S) % S)],
+                rb = reach[static_cast<std::size_t>((j + b) % S)];
     filled[static_cast<std::size_t>(j)] = ra + (rb - ra) * static_cast<float>(a) / static_cast<float>(a + b);
   }
   for (int j = 0; j < S; ++j) {
@@ -349,7 +354,8 @@ TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int se
             ++n;
           }
         if (n > 0) {
-          next[static_cast<std::size_t>(y) * static_cast<std::size_t>(dims.x()) + static_cast<std::size_t>(x)] = sum / static_cast<float>(n);
+          next[static_cast<std::size_t>(y) * static_cast<std::size_t>(dims.x()) + static_cast<std::size_t>(x)] =
+              sum / static_cast<float>(n);
           changed = true;
         }
       }
@@ -397,7 +403,8 @@ TriangleMesh mesh_height_field(const std::vector<Eigen::Vector3f>& pts_O, int se
     for (int j = 0; j < S; ++j) {
       const float t = (static_cast<float>(j) + 0.5f) / static_cast<float>(S) * two_pi - static_cast<float>(M_PI);
       // The rim's vertices a hair inside the reach, where the hull still has a column.
-      const float r = reach[static_cast<std::size_t>(j)] * static_cast<float>(k) / static_cast<float>(N) * (k == N ? 0.995f : 1.f);
+      const float r =
+          reach[static_cast<std::size_t>(j)] * static_cast<float>(k) / static_cast<float>(N) * (k == N ? 0.995f : 1.f);
       add(r * std::cos(t), r * std::sin(t));
     }
   const int T = static_cast<int>(m.vertices.size());  // the underside's vertex i is T + i
@@ -437,13 +444,14 @@ std::vector<Eigen::Vector3f> ObjectModel::points_O() const {
 
 ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, const ReconstructionParams& prm) {
   if (seg.points_C.size() < 4)
-    throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + " has " + std::to_string(seg.points_C.size()) +
-                                         " points: too few to model");
+    throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + " has " +
+                                          std::to_string(seg.points_C.size()) + " points: too few to model");
   ObjectModel m;
   m.points_C = seg.points_C;
   m.normals_C = seg.normals_C;
   if (m.normals_C.size() != m.points_C.size())
-    for (std::size_t i = m.normals_C.size(); i < m.points_C.size(); ++i) m.normals_C.push_back((-m.points_C[i]).normalized());
+    for (std::size_t i = m.normals_C.size(); i < m.points_C.size(); ++i)
+      m.normals_C.push_back((-m.points_C[i]).normalized());
   m.normals_C.resize(m.points_C.size());
   m.observed.assign(m.points_C.size(), 1);
   m.table_normal_C = plane.normal_C;
@@ -454,15 +462,15 @@ ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, con
     TriangleMesh hull = detail::mesh_points(m.points_C, m.normals_C, MeshMethod::kConvexHull, prm, nullptr);
     hull.transform(m.X_CO.inverse());
     m.mesh_C = mesh_height_field(m.points_O(), prm.height_field_sectors, prm.height_field_rings,
-                                  static_cast<float>(prm.height_field_cell_m), hull.empty() ? nullptr : &hull,
-                                  static_cast<float>(prm.height_field_ground_band_m));
+                                 static_cast<float>(prm.height_field_cell_m), hull.empty() ? nullptr : &hull,
+                                 static_cast<float>(prm.height_field_ground_band_m));
     m.mesh_C.transform(m.X_CO);
   } else {
     m.mesh_C = detail::mesh_points(m.points_C, m.normals_C, prm.mesh, prm, nullptr);
   }
   if (m.mesh_C.empty())
     throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + ": cannot build a " + to_string(prm.mesh) +
-                                         " mesh (points degenerate: on a line or a plane?)");
+                                          " mesh (points degenerate: on a line or a plane?)");
   return m;
 }
 
@@ -482,10 +490,14 @@ CompletionMethod parse_completion_method(const std::string& s) {
 
 const char* to_string(MeshMethod m) {
   switch (m) {
-    case MeshMethod::kConvexHull: return "hull";
-    case MeshMethod::kPoisson: return "poisson";
-    case MeshMethod::kGreedy: return "greedy";
-    case MeshMethod::kHeightField: return "heightfield";
+    case MeshMethod::kConvexHull:
+      return "hull";
+    case MeshMethod::kPoisson:
+      return "poisson";
+    case MeshMethod::kGreedy:
+      return "greedy";
+    case MeshMethod::kHeightField:
+      return "heightfield";
   }
   return "?";
 }

@@ -49,7 +49,8 @@ TEST(Cli, HelpDescribesEveryOption) {
 TEST(Cli, SegmentsADepthImageAndWritesEveryOutput) {
   const std::string out = test::temp_dir("cli_out");
   const std::string& s = scene_dir();
-  const CliRun r = run("segment " + s + "/depth.png --intrinsics " + s + "/camera_info.yaml --rgb " + s + "/rgb.png --out " + out);
+  const CliRun r =
+      run("segment " + s + "/depth.png --intrinsics " + s + "/camera_info.yaml --rgb " + s + "/rgb.png --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = read_json(out + "/segments.json");
   EXPECT_EQ(j["schema"], "graspga.segments/1");
@@ -82,7 +83,8 @@ TEST(Cli, SegmentsADepthImageAndWritesEveryOutput) {
   ASSERT_EQ(j2["objects"].size(), 2u);
   for (int k = 0; k < 2; ++k)
     for (int a = 0; a < 3; ++a)
-      EXPECT_NEAR(j2["objects"][k]["centroid_m"][a].get<double>(), j["objects"][k]["centroid_m"][a].get<double>(), 0.002);
+      EXPECT_NEAR(j2["objects"][k]["centroid_m"][a].get<double>(), j["objects"][k]["centroid_m"][a].get<double>(),
+                  0.002);
 }
 
 TEST(Cli, UnorganizedCloudGetsLabelsPcd) {
@@ -117,12 +119,14 @@ TEST(Cli, BadInputsGiveDistinctCodesAndOneLine) {
   EXPECT_EQ(run("segment " + s + "/depth.png -q --out " + d + "/auto").code, 0);
   EXPECT_TRUE(std::filesystem::exists(d + "/auto/overlay.png"));
   EXPECT_EQ(run("segment " + s + "/rgb.png --intrinsics " + s + "/camera_info.yaml --out " + d + "/o").code, 3);
-  std::ofstream(d + "/small.yaml") << "image_width: 320\nimage_height: 240\ncamera_matrix: {rows: 3, cols: 3, data: [262, 0, 160, 0, 262, 120, 0, 0, 1]}\n";
+  std::ofstream(d + "/small.yaml") << "image_width: 320\nimage_height: 240\ncamera_matrix: {rows: 3, cols: 3, data: "
+                                      "[262, 0, 160, 0, 262, 120, 0, 0, 1]}\n";
   r = run("segment " + s + "/depth.png --intrinsics " + d + "/small.yaml --out " + d + "/o");
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
 
-  std::ofstream(d + "/nan.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n";
+  std::ofstream(d + "/nan.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT "
+                                   "1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n";
   EXPECT_EQ(run("segment " + d + "/nan.pcd --out " + d + "/o").code, 4);
   EXPECT_EQ(run("segment " + s + "/cloud.pcd --max-range 0.1 --out " + d + "/o").code, 4);
   EXPECT_EQ(run("segment " + s + "/cloud.pcd --up 1,0,0 --plane-angle 10 --out " + d + "/o").code, 5);
@@ -145,7 +149,8 @@ TEST(Cli, RealRecordingsFromTheSharedData) {
   GRASPGA_REQUIRE_FILE(path);
   const std::string out = test::temp_dir("cli_grabber");
   const std::string rgb = test::shared_data() + "/grabber_frame/frame_20121214T142255.814212_rgb.tiff";
-  const CliRun r = run("segment " + path + " --rgb " + rgb + " --fx 525 --fy 525 --cx 319.5 --cy 239.5 --max-extent 0.8 --out " + out);
+  const CliRun r = run("segment " + path + " --rgb " + rgb +
+                       " --fx 525 --fy 525 --cx 319.5 --cy 239.5 --max-extent 0.8 --out " + out);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/overlay.png"));
 }

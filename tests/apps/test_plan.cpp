@@ -28,7 +28,8 @@ std::string sample() { return std::string(GRASPGA_SOURCE_DIR) + "/data/samples/g
 
 void expect_valid_grasps_json(const nlohmann::json& j, std::size_t dofs) {
   EXPECT_EQ(j["schema"], "graspga.grasps/1");
-  for (const char* k : {"input", "hand", "status", "params", "planner", "object", "pregrasps", "timings_ms", "verification"})
+  for (const char* k :
+       {"input", "hand", "status", "params", "planner", "object", "pregrasps", "timings_ms", "verification"})
     EXPECT_TRUE(j.contains(k)) << k;
   ASSERT_GE(j["pregrasps"].size(), 1u);
   for (const auto& p : j["pregrasps"]) {
@@ -86,7 +87,10 @@ TEST(Plan, OverlayLandsTheHandOnTheObject) {
   for (int v = 0; v < labels.height; ++v)
     for (int u = 0; u < labels.width; ++u)
       if (labels.at(u, v) == 2) {
-        u0 = std::min(u0, u); u1 = std::max(u1, u); v0 = std::min(v0, v); v1 = std::max(v1, v);
+        u0 = std::min(u0, u);
+        u1 = std::max(u1, u);
+        v0 = std::min(v0, v);
+        v1 = std::max(v1, v);
       }
   ASSERT_GT(u1, 0);
   const int margin = 40;  // pixels: a pregrasp hovers around the object
@@ -116,7 +120,8 @@ TEST(Plan, DepthImageAndItsPcdGiveTheSameObjectAndComparableGrasps) {
   ASSERT_EQ(graspga("plan " + dir + "/scene/cloud.pcd -q --out " + dir + "/b").code, 0);
   const auto a = load(dir + "/a/grasps.json"), b = load(dir + "/b/grasps.json");
   for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(a["object"]["X_CO"]["position_m"][k].get<double>(), b["object"]["X_CO"]["position_m"][k].get<double>(), 0.003);
+    EXPECT_NEAR(a["object"]["X_CO"]["position_m"][k].get<double>(), b["object"]["X_CO"]["position_m"][k].get<double>(),
+                0.003);
   // The ranking is by the executed grasp, so the two top grasps need not be the same family:
   // both must hold on the model, and the searches' best fitness (convergence.csv) must agree.
   for (const auto* r : {&a, &b}) EXPECT_TRUE((*r)["pregrasps"][0]["closed_grasp"]["force_closure"].get<bool>());
@@ -148,7 +153,8 @@ TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
   EXPECT_EQ(j["planner"]["name"], "sa");
   expect_valid_grasps_json(j, 20);
   // Flags override the file.
-  r = graspga("plan " + sample() + " --config " + dir + "/cfg.yaml --hand parallel --planner random -q --out " + dir + "/p");
+  r = graspga("plan " + sample() + " --config " + dir + "/cfg.yaml --hand parallel --planner random -q --out " + dir +
+              "/p");
   ASSERT_EQ(r.code, 0) << r.out;
   j = load(dir + "/p/grasps.json");
   EXPECT_EQ(j["hand"]["name"], "parallel");
@@ -169,10 +175,12 @@ TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
   };
   EXPECT_EQ(strip_default_marks(again.out), strip_default_marks(r.out));
   // And so does the segmenter's.
-  const Result seg = graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
+  const Result seg =
+      graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
   EXPECT_EQ(seg.code, 3) << seg.out;  // a missing config file is bad input
   std::ofstream(dir + "/seg.yaml") << "voxel: 0.004\n";
-  const Result seg2 = graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
+  const Result seg2 =
+      graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
   ASSERT_EQ(seg2.code, 0) << seg2.out;
   EXPECT_NE(seg2.out.find("voxel: \"0.004\""), std::string::npos) << seg2.out;
 }
@@ -191,8 +199,10 @@ TEST(Plan, NoPregraspSaysWhyWithItsOwnExitCode) {
 
 TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   const std::string out = test::temp_dir("evaluate");
-  const Result r = graspga("evaluate --objects glass,toothpaste --poses 1 --views 1 --evaluations 20000 "
-                           "--configs paper,opposition:epsilon --pictures -q --out " + out);
+  const Result r = graspga(
+      "evaluate --objects glass,toothpaste --poses 1 --views 1 --evaluations 20000 "
+      "--configs paper,opposition:epsilon --pictures -q --out " +
+      out);
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream csv(out + "/results.csv");
   int lines = 0;
@@ -204,12 +214,15 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   EXPECT_NE(md.find("| barrett | opposition:epsilon | 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| barrett | paper | 2 |"), std::string::npos) << md;
   int pictures = 0;
-  for (const auto& e : std::filesystem::directory_iterator(out + "/pictures")) pictures += e.path().extension() == ".png";
+  for (const auto& e : std::filesystem::directory_iterator(out + "/pictures"))
+    pictures += e.path().extension() == ".png";
   EXPECT_EQ(pictures, 4);
   // Planned on the truth itself (--oracle), a glass holds with the default planner.
   const std::string oracle = test::temp_dir("evaluate_oracle");
-  const Result ro = graspga("evaluate --objects glass --poses 1 --views 1 --configs closure:epsilon --oracle --all-candidates "
-                            "-q --out " + oracle);
+  const Result ro = graspga(
+      "evaluate --objects glass --poses 1 --views 1 --configs closure:epsilon --oracle --all-candidates "
+      "-q --out " +
+      oracle);
   ASSERT_EQ(ro.code, 0) << ro.out;
   EXPECT_NE(ro.out.find("| 1/1 |"), std::string::npos) << ro.out;
   // --all-candidates: every ranked candidate judged on the truth; the first is the top grasp.
@@ -239,7 +252,7 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   EXPECT_EQ(e["problem"]["space"], "paper");
   EXPECT_EQ(e["problem"]["clearance_m"].get<double>(), 0.001);
   EXPECT_EQ(e["search"]["restarts"], 1);
-  EXPECT_EQ(e["refinement"]["refine"], 0);  // the paper's grasps are the search's, unrefined
+  EXPECT_EQ(e["refinement"]["refine"], 0);                          // the paper's grasps are the search's, unrefined
   EXPECT_EQ(e["escalation"]["escalate_below"].get<double>(), 0.0);  // nor escalated
   EXPECT_EQ(e["execution"]["standoff_m"].get<double>(), 0.0);
   EXPECT_EQ(j["status"], "ranked_by_q");
@@ -248,7 +261,8 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   for (std::size_t k = 1; k < p.size(); ++k) EXPECT_LE(p[k - 1]["q_mm"].get<double>(), p[k]["q_mm"].get<double>());
   for (const auto& g : p) EXPECT_EQ(g["execution"]["approach_travelled_m"].get<double>(), 0.0);
   // An explicit option still wins over the preset.
-  ASSERT_EQ(graspga("plan " + sample() + " --paper --objective opposition --evaluations 20000 -q --out " + out).code, 0);
+  ASSERT_EQ(graspga("plan " + sample() + " --paper --objective opposition --evaluations 20000 -q --out " + out).code,
+            0);
   j = load(out + "/grasps.json");
   EXPECT_EQ(j["params"]["search"]["objective"], "opposition");
   EXPECT_EQ(j["params"]["problem"]["space"], "paper");

@@ -26,7 +26,10 @@ TEST(SceneGen, SensorEffectsAreRealistic) {
   for (std::size_t i = 0; i < ideal.size(); ++i) {
     if (!(ideal[i] > 0)) continue;
     ++valid;
-    if (!(noisy[i] > 0)) { ++dropped; continue; }
+    if (!(noisy[i] > 0)) {
+      ++dropped;
+      continue;
+    }
     err2 += double(noisy[i] - ideal[i]) * (noisy[i] - ideal[i]);
     // millimetre quantisation
     EXPECT_NEAR(noisy[i] * 1000.0, std::round(noisy[i] * 1000.0), 1e-3);

@@ -27,8 +27,9 @@ TEST(Camera, ReadsRosCameraInfo) {
 
 TEST(Camera, ReadsOpenCvCalibration) {
   const std::string dir = test::temp_dir("cam_cv");
-  std::ofstream(dir + "/cv.yml") << "%YAML:1.0\n---\nimage_width: 320\nimage_height: 240\ncamera_matrix: !!opencv-matrix\n"
-                                    "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 262.5, 0., 159.5, 0., 263.0, 119.5, 0., 0., 1. ]\n";
+  std::ofstream(dir + "/cv.yml")
+      << "%YAML:1.0\n---\nimage_width: 320\nimage_height: 240\ncamera_matrix: !!opencv-matrix\n"
+         "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 262.5, 0., 159.5, 0., 263.0, 119.5, 0., 0., 1. ]\n";
   const CameraIntrinsics K = load_intrinsics(dir + "/cv.yml");
   EXPECT_DOUBLE_EQ(K.fx, 262.5);
   EXPECT_DOUBLE_EQ(K.cy, 119.5);

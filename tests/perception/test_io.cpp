@@ -64,7 +64,8 @@ TEST(Io, AsciiAndBinaryPcdWithNormalsLoad) {
   EXPECT_FLOAT_EQ(a.normals[0].z(), -1.f);
   EXPECT_EQ(a.count_finite(), 1u);
   // binary, doubles
-  std::string header = "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n";
+  std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n";
   double xyz[3] = {1.5, -2.5, 3.25};
   std::ofstream(dir + "/b.pcd", std::ios::binary) << header << std::string(reinterpret_cast<char*>(xyz), sizeof xyz);
   const Cloud b = load_cloud(dir + "/b.pcd");
@@ -74,9 +75,10 @@ TEST(Io, AsciiAndBinaryPcdWithNormalsLoad) {
 
 TEST(Io, PlyCloudLoads) {
   const std::string dir = test::temp_dir("io_ply");
-  write_text(dir + "/p.ply",
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
-             "0 0 1\n0.1 0 1\n0 0.1 1\n");
+  write_text(
+      dir + "/p.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+      "0 0 1\n0.1 0 1\n0 0.1 1\n");
   const Cloud p = load_cloud(dir + "/p.ply");
   ASSERT_EQ(p.size(), 3u);
   EXPECT_FLOAT_EQ(p.points[1].x(), 0.1f);
@@ -103,7 +105,8 @@ TEST(Io, BadInputsGiveTheDocumentedCode) {
   write_text(dir + "/trunc.pcd", bytes.substr(0, bytes.size() - 40));
   EXPECT_EQ(code_of([&] { load_cloud(dir + "/trunc.pcd"); }, &msg), ErrorKind::kBadInput) << msg;
   write_text(dir + "/trunc_ascii.pcd",
-             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n0 0 1\n0 1 1\n");
+             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA "
+             "ascii\n0 0 1\n0 1 1\n");
   EXPECT_EQ(code_of([&] { load_cloud(dir + "/trunc_ascii.pcd"); }, &msg), ErrorKind::kBadInput) << msg;
 
   // A cloud of NaNs loads, and segmentation says it is empty.

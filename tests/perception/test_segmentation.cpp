@@ -16,7 +16,8 @@ std::vector<double> object_ious(const Scene& s, const std::vector<std::uint16_t>
   std::vector<double> out;
   for (std::size_t k = 0; k < n_truth; ++k) {
     double best = 0;
-    for (const auto& o : s.objects) best = std::max(best, test::iou(s.labels, o.id + 2, truth, static_cast<int>(k + 2)));
+    for (const auto& o : s.objects)
+      best = std::max(best, test::iou(s.labels, o.id + 2, truth, static_cast<int>(k + 2)));
     out.push_back(best);
   }
   return out;
@@ -52,16 +53,16 @@ TEST_P(GeneratedSceneSegmentation, EveryObjectFoundWithIouAbove0_9) {
     for (std::size_t i = 0; i < o.points_C.size(); ++i) ASSERT_LE(o.normals_C[i].dot(o.points_C[i]), 1e-6f);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    PaperObjects, GeneratedSceneSegmentation,
-    ::testing::Values(SceneCase{{"glass"}, 0, 45, 0.8}, SceneCase{{"saucer"}, 15, 50, 0.75},
-                      SceneCase{{"toothpaste"}, -20, 40, 0.85}, SceneCase{{"bottle"}, 10, 35, 0.9},
-                      SceneCase{{"glass"}, 25, 60, 0.7}, SceneCase{{"bottle", "toothpaste", "saucer", "glass"}, 0, 45, 0.9}),
-    [](const ::testing::TestParamInfo<SceneCase>& info) {
-      std::string name;
-      for (const auto& o : info.param.objects) name += o + "_";
-      return name + "el" + std::to_string(static_cast<int>(info.param.elevation_deg));
-    });
+INSTANTIATE_TEST_SUITE_P(PaperObjects, GeneratedSceneSegmentation,
+                         ::testing::Values(SceneCase{{"glass"}, 0, 45, 0.8}, SceneCase{{"saucer"}, 15, 50, 0.75},
+                                           SceneCase{{"toothpaste"}, -20, 40, 0.85}, SceneCase{{"bottle"}, 10, 35, 0.9},
+                                           SceneCase{{"glass"}, 25, 60, 0.7},
+                                           SceneCase{{"bottle", "toothpaste", "saucer", "glass"}, 0, 45, 0.9}),
+                         [](const ::testing::TestParamInfo<SceneCase>& info) {
+                           std::string name;
+                           for (const auto& o : info.param.objects) name += o + "_";
+                           return name + "el" + std::to_string(static_cast<int>(info.param.elevation_deg));
+                         });
 
 TEST(Segmentation, TargetSelection) {
   const auto g = test::generate({"bottle", "glass"}, {}, 5);

@@ -11,7 +11,9 @@
 namespace graspga {
 namespace {
 
-std::string bundled(const std::string& name) { return std::string(GRASPGA_SOURCE_DIR) + "/data/hands/" + name + ".yaml"; }
+std::string bundled(const std::string& name) {
+  return std::string(GRASPGA_SOURCE_DIR) + "/data/hands/" + name + ".yaml";
+}
 
 /// A one-link "hand" with a single virtual contact at its origin, normal n.
 HandModel probe(const Eigen::Vector3d& n) {
@@ -60,14 +62,16 @@ TEST(Quality, AnalyticCasesOfTheDistanceTerm) {
     const SearchSpace space = SearchSpace::paper(h);
     const Evaluator ev(h, obj, space);
     EvalWorkspace ws = ev.make_workspace();
-    EXPECT_NEAR(ev.quality(Eigen::Isometry3d(Eigen::Translation3d(0.01, 0.02, 0.11)), Eigen::VectorXd::Zero(1), ws), 110.0, 1e-3);
+    EXPECT_NEAR(ev.quality(Eigen::Isometry3d(Eigen::Translation3d(0.01, 0.02, 0.11)), Eigen::VectorXd::Zero(1), ws),
+                110.0, 1e-3);
   }
   {
     const HandModel h = probe(Eigen::Vector3d(1, 0, 0));  // sideways: 1 - cos 90 = 1 -> 10 + 50
     const SearchSpace space = SearchSpace::paper(h);
     const Evaluator ev(h, obj, space);
     EvalWorkspace ws = ev.make_workspace();
-    EXPECT_NEAR(ev.quality(Eigen::Isometry3d(Eigen::Translation3d(0.01, 0.02, 0.11)), Eigen::VectorXd::Zero(1), ws), 60.0, 1e-3);
+    EXPECT_NEAR(ev.quality(Eigen::Isometry3d(Eigen::Translation3d(0.01, 0.02, 0.11)), Eigen::VectorXd::Zero(1), ws),
+                60.0, 1e-3);
     EXPECT_NEAR(ws.delta_mm[0], 60.0, 1e-3);
   }
 }
@@ -205,7 +209,8 @@ TEST(Evaluator, GenesPlaceTheApproachFrame) {
   const HandModel h = load_hand(bundled("barrett"));
   const SearchSpace space = SearchSpace::paper(h);
   EXPECT_EQ(space.dimension(), 8u);
-  const Eigen::Isometry3d X_OA = Eigen::Translation3d(0.01, -0.02, 0.2) * Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 1, 0).normalized());
+  const Eigen::Isometry3d X_OA =
+      Eigen::Translation3d(0.01, -0.02, 0.2) * Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 1, 0).normalized());
   const auto g = space.genes_for(X_OA, Eigen::Vector2d(0.5, -1));
   const Eigen::Isometry3d X_OB = space.base_pose(h, g.data());
   EXPECT_TRUE((X_OB * h.X_BA).isApprox(X_OA, 1e-9));
@@ -251,7 +256,8 @@ GridVersusFcl grid_versus_fcl(double clearance_m, std::vector<std::string>* wher
         const CollisionReport r = fcl.check(ws.hand);
         if (r.object || r.table) {
           ++out.rejected;
-          if (where) where->push_back(name + " " + (r.object ? "object " : "table ") + (r.links.empty() ? "" : r.links[0]));
+          if (where)
+            where->push_back(name + " " + (r.object ? "object " : "table ") + (r.links.empty() ? "" : r.links[0]));
         }
       }
       EXPECT_GT(passed, 50) << name << ": too few collision-free samples to say anything";
@@ -268,8 +274,8 @@ TEST(Collision, WhatTheGridPassesAtThePlannersClearanceFclPassesToo) {
   // grid-free poses rejected by FCL at 3 mm (the gripper's palm on the box), 12 of 2492 at 1 mm.
   std::vector<std::string> where;
   const GridVersusFcl planner = grid_versus_fcl(ProblemParams{}.clearance_m, &where);
-  EXPECT_LE(planner.rejected, planner.passed / 1000) << planner.rejected << " of " << planner.passed << ", first: "
-                                                     << (where.empty() ? "" : where[0]);
+  EXPECT_LE(planner.rejected, planner.passed / 1000)
+      << planner.rejected << " of " << planner.passed << ", first: " << (where.empty() ? "" : where[0]);
   const GridVersusFcl bare = grid_versus_fcl(kGridClearanceM, nullptr);
   RecordProperty("free_at_3mm", planner.passed);
   RecordProperty("fcl_rejected_at_1mm", bare.rejected);

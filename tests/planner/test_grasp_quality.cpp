@@ -122,15 +122,15 @@ TEST(WrenchQuality, SymmetricSphereGraspsHaveClosureWithTheRightEpsilon) {
   const double mu = 0.5;
   const double s = std::sqrt(3.0) / 2;
   const std::vector<std::vector<GraspContact>> grasps{
-      on_sphere({{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}}),                            // three on the equator
-      on_sphere({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}})};                  // a tetrahedron
+      on_sphere({{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}}),             // three on the equator
+      on_sphere({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}})};  // a tetrahedron
   for (const auto& g : grasps) {
     WrenchQualityParams p;
     p.friction = mu;
     const WrenchQuality q = wrench_quality(g, Eigen::Vector3d::Zero(), 1.0, p);
     ASSERT_TRUE(q.force_closure) << g.size() << " contacts";
     const double est = support_estimate(g, mu, 20000);
-    EXPECT_LE(q.epsilon, est + 1e-9);         // the true minimum is below any sampled one
+    EXPECT_LE(q.epsilon, est + 1e-9);                             // the true minimum is below any sampled one
     EXPECT_GT(q.epsilon, 0.95 * est) << g.size() << " contacts";  // the search converges from above
     EXPECT_GT(q.volume, 0);
     // By hand: in the direction of the pure force -n_1 (pushing the object into contact 1)
@@ -194,15 +194,18 @@ TEST(AutoGrasp, BarrettBreakAwayWrapsTheDistalLinksOnceTheProximalLinksAreBlocke
   // A 68 mm cylinder lying across the closing plane, its axis 40 mm above the palm: the
   // opening fingers' proximal links meet its sides first.
   TriangleMesh cyl = make_revolution({Eigen::Vector2f(0, -0.05f), Eigen::Vector2f(0.034f, -0.05f),
-                                      Eigen::Vector2f(0.034f, 0.05f), Eigen::Vector2f(0, 0.05f)}, 48);
-  cyl.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, 0.2f) * Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY())));
+                                      Eigen::Vector2f(0.034f, 0.05f), Eigen::Vector2f(0, 0.05f)},
+                                     48);
+  cyl.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, 0.2f) *
+                                  Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY())));
   const ObjectGeometry obj = make_object_geometry(sample_surface(cyl, 4000, 1), cyl);
   const Eigen::Isometry3d X_OB(Eigen::Translation3d(0, 0, 0.16));
   const Eigen::VectorXd open = Eigen::VectorXd::Zero(4);
   const ClosedGrasp g = close_hand(Evaluator(hand, obj, SearchSpace::paper(hand)), X_OB, open);
   const ClosedGrasp r = close_hand(Evaluator(rigid, obj, SearchSpace::paper(rigid)), X_OB, open);
   for (const char* f : {"f1", "f2", "f3"}) {
-    const int prox = hand.joint_index(std::string(f) + "_proximal_joint"), dist = hand.joint_index(std::string(f) + "_distal_joint");
+    const int prox = hand.joint_index(std::string(f) + "_proximal_joint"),
+              dist = hand.joint_index(std::string(f) + "_distal_joint");
     // The proximal joint stops where the rigid finger stops; the distal closes on, beyond
     // its coupling (1/3 of the proximal + 40 deg), until its link touches as well.
     EXPECT_NEAR(g.state.joints[prox], r.state.joints[prox], 0.011) << f;
@@ -254,13 +257,15 @@ TEST(AutoGrasp, ApproachAndClosingNeverEndInATouchOnAThinRim) {
     const double phi = M_PI * u(rng);
     const Eigen::Vector3d rim(0.07 * std::cos(phi), 0.07 * std::sin(phi), 0.018);
     const Eigen::Vector3d inwards(-std::cos(phi), -std::sin(phi), 0);
-    const Eigen::Vector3d dir = (inwards * (1 + u(rng)) + Eigen::Vector3d(0.5 * u(rng), 0.5 * u(rng), -1 - u(rng))).normalized();
+    const Eigen::Vector3d dir =
+        (inwards * (1 + u(rng)) + Eigen::Vector3d(0.5 * u(rng), 0.5 * u(rng), -1 - u(rng))).normalized();
     const Eigen::Isometry3d X_OA(Eigen::Translation3d(rim - 0.12 * dir) *
                                  Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir) *
                                  Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ()));
     Eigen::VectorXd dofs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(hand.dofs.size()));
     for (std::size_t d = 0; d < hand.dofs.size(); ++d)
-      dofs[static_cast<Eigen::Index>(d)] = hand.dofs[d].lower + 0.3 * (u(rng) + 1) / 2 * (hand.dofs[d].upper - hand.dofs[d].lower);
+      dofs[static_cast<Eigen::Index>(d)] =
+          hand.dofs[d].lower + 0.3 * (u(rng) + 1) / 2 * (hand.dofs[d].upper - hand.dofs[d].lower);
     const Standoff s = make_standoff(ev, X_OA * hand.X_BA.inverse(), dofs, 0.02, 0.003);
     if (!s.clear) continue;
     const ClosedGrasp g = execute_grasp(ev, s.X_OB, s.dofs, s.approach_O, 0.15);
@@ -297,7 +302,6 @@ TEST(AutoGrasp, CompliantGripperFingersEachStopAtTheirOwnContact) {
   EXPECT_TRUE(wrench_quality(g.contacts, Eigen::Vector3d(0, 0.01, 0.05), 0.07).force_closure);
   EXPECT_FALSE(wrench_quality(r.contacts, Eigen::Vector3d(0, 0.01, 0.05), 0.07).force_closure);
 }
-
 
 /// Potential contacts on the unit sphere at the given outward directions, pushing inwards.
 std::vector<PotentialContact> potential_on_sphere(const std::vector<Eigen::Vector3d>& dirs, double w = 1) {
@@ -401,9 +405,8 @@ TEST(WrenchQuality, WeakestDirectionGivesEpsilonAndAsAHintOnlyLowersTheBound) {
 
 TEST(PotentialWrenchSpace, OpposingContactsOnASphereAreInClosure) {
   const double s = std::sqrt(3.0) / 2;
-  const std::vector<std::vector<Eigen::Vector3d>> grasps{
-      {{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}},
-      {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}};
+  const std::vector<std::vector<Eigen::Vector3d>> grasps{{{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}},
+                                                         {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}};
   for (const auto& dirs : grasps) {
     for (double mu : {0.5, 1.0}) {
       const PotentialWrenchSpace pws(mu);

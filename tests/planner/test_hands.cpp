@@ -12,10 +12,15 @@
 namespace graspga {
 namespace {
 
-std::string bundled(const std::string& name) { return std::string(GRASPGA_SOURCE_DIR) + "/data/hands/" + name + ".yaml"; }
+std::string bundled(const std::string& name) {
+  return std::string(GRASPGA_SOURCE_DIR) + "/data/hands/" + name + ".yaml";
+}
 
 TEST(Hands, BundledHandsLoadWithTheirCountsAndPassTheCheck) {
-  struct Expect { const char* name; int dofs, egs, contacts; };
+  struct Expect {
+    const char* name;
+    int dofs, egs, contacts;
+  };
   for (const Expect& e : {Expect{"barrett", 4, 2, 19}, Expect{"human", 20, 6, 18}, Expect{"parallel", 1, 1, 6}}) {
     const HandModel h = load_hand(bundled(e.name));
     EXPECT_EQ(h.dof_count(), e.dofs) << e.name;
@@ -35,7 +40,8 @@ TEST(Hands, HumanEigengraspsAreOrthonormal) {
 }
 
 /// Copies a bundled hand into a temp folder with one textual substitution in one file.
-std::string broken_copy(const std::string& tag, const std::string& file, const std::string& from, const std::string& to) {
+std::string broken_copy(const std::string& tag, const std::string& file, const std::string& from,
+                        const std::string& to) {
   const std::string dir = test::temp_dir("hand_" + tag);
   for (const char* f : {"barrett.yaml", "barrett.urdf"}) {
     std::ifstream in(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/" + f);
@@ -103,7 +109,8 @@ TEST(Kinematics, BarrettFingertipsMatchHandComputedPoses) {
   const Eigen::Vector3d got1 = s.X_OL[h.link_index("f1_distal")] * Eigen::Vector3d(0, 0, 0.055);
   EXPECT_LT((got1 - f1_tip).norm(), 1e-6) << got1.transpose() << " vs " << f1_tip.transpose();
   // A base pose moves everything rigidly.
-  Eigen::Isometry3d X = Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  Eigen::Isometry3d X =
+      Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
   HandState s2 = make_state(h);
   forward_kinematics(h, X, dofs, s2);
   EXPECT_LT((s2.X_OL[h.link_index("f1_distal")] * Eigen::Vector3d(0, 0, 0.055) - X * f1_tip).norm(), 1e-6);
@@ -114,7 +121,8 @@ TEST(Kinematics, SubtreeUpdateEqualsTheFullPassToTheBit) {
   // subtree gives exactly the poses and contacts of a full pass.
   for (const char* name : {"barrett", "human", "parallel"}) {
     const HandModel h = load_hand(bundled(name));
-    const Eigen::Isometry3d X_OB = Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+    const Eigen::Isometry3d X_OB =
+        Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
     Eigen::VectorXd joints = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(h.joints.size()));
     HandState partial = make_state(h), full = make_state(h);
     forward_kinematics_joints(h, X_OB, joints, partial);
@@ -156,7 +164,7 @@ TEST(Kinematics, EigengraspRoundTripAndClamping) {
   const HandModel h = load_hand(bundled("barrett"));
   Eigen::VectorXd dofs;
   eigengrasps_to_dofs(h, Eigen::Vector2d(4, 4), dofs);
-  EXPECT_NEAR(dofs[0], M_PI, 1e-9);  // spread saturates at 180 deg
+  EXPECT_NEAR(dofs[0], M_PI, 1e-9);              // spread saturates at 180 deg
   EXPECT_NEAR(dofs[1], 144 * M_PI / 180, 1e-9);  // flexion at 144 deg
   eigengrasps_to_dofs(h, Eigen::Vector2d(-4, -4), dofs);
   EXPECT_DOUBLE_EQ(dofs[0], 0);

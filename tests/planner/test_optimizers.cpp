@@ -230,8 +230,8 @@ TEST(Optimizers, BestListKeepsDistinctCollisionFreeCandidates) {
     return c;
   };
   EXPECT_TRUE(list.offer(cand(0, 0, 5), f));
-  EXPECT_FALSE(list.offer(cand(0.01, 0, 6), f));  // too close, worse
-  EXPECT_TRUE(list.offer(cand(0.01, 0, 4), f));   // too close, better: replaces
+  EXPECT_FALSE(list.offer(cand(0.01, 0, 6), f));     // too close, worse
+  EXPECT_TRUE(list.offer(cand(0.01, 0, 4), f));      // too close, better: replaces
   EXPECT_FALSE(list.offer(cand(3, 3, 1, true), f));  // colliding
   EXPECT_TRUE(list.offer(cand(3, 3, 7), f));
   EXPECT_TRUE(list.offer(cand(-3, 3, 8), f));
@@ -262,7 +262,8 @@ TEST_P(OptimizerBattery, DeterministicForAnyThreadCount) {
   EXPECT_EQ(runs[0].best.genes, runs[1].best.genes);
   EXPECT_EQ(runs[0].best.fitness, runs[1].best.fitness);
   ASSERT_EQ(runs[0].best_list.size(), runs[1].best_list.size());
-  for (std::size_t i = 0; i < runs[0].best_list.size(); ++i) EXPECT_EQ(runs[0].best_list[i].genes, runs[1].best_list[i].genes);
+  for (std::size_t i = 0; i < runs[0].best_list.size(); ++i)
+    EXPECT_EQ(runs[0].best_list[i].genes, runs[1].best_list[i].genes);
   GraspObjective obj(*glass().ev, 1);
   EXPECT_NE(make_optimizer(GetParam())->run(obj, stop, 6).best.genes, runs[0].best.genes) << "the seed is used";
 }
@@ -297,11 +298,11 @@ TEST_P(OptimizerBattery, EachTerminationStopsTheRunAndIsReported) {
   EXPECT_THROW(make_optimizer(GetParam())->run(f, Termination{}, 1), std::invalid_argument);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllOptimizers, OptimizerBattery,
-                         ::testing::Values(OptimizerKind::kGa, OptimizerKind::kRandom, OptimizerKind::kSa),
-                         [](const ::testing::TestParamInfo<OptimizerKind>& i) {
-                           return std::string(i.param == OptimizerKind::kGa ? "ga" : i.param == OptimizerKind::kRandom ? "random" : "sa");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    AllOptimizers, OptimizerBattery, ::testing::Values(OptimizerKind::kGa, OptimizerKind::kRandom, OptimizerKind::kSa),
+    [](const ::testing::TestParamInfo<OptimizerKind>& i) {
+      return std::string(i.param == OptimizerKind::kGa ? "ga" : i.param == OptimizerKind::kRandom ? "random" : "sa");
+    });
 
 }  // namespace
 }  // namespace graspga

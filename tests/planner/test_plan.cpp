@@ -119,8 +119,9 @@ TEST(Plan, NoPregraspComesWithItsReasons) {
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_EQ(r.status, PlanStatus::kNoPregrasp);
   ASSERT_FALSE(r.diagnosis.empty());
-  const bool budget = std::any_of(r.diagnosis.begin(), r.diagnosis.end(),
-                                  [](const std::string& s) { return s.find("the budget (") != std::string::npos && s.find("is small") != std::string::npos; });
+  const bool budget = std::any_of(r.diagnosis.begin(), r.diagnosis.end(), [](const std::string& s) {
+    return s.find("the budget (") != std::string::npos && s.find("is small") != std::string::npos;
+  });
   EXPECT_TRUE(budget);
   // Params out of their range are refused, naming the option.
   params.search.ga.population = 7;
@@ -210,8 +211,8 @@ TEST(Benchmark, TheDefaultPlannerHoldsFarMoreOftenThanThePapers) {
   PlannerParams common;
   common.selection.top = 1;
   common.search.threads = 2;
-  const auto holds = holds_per_config(bp, {parse_benchmark_config("paper", common),
-                                           parse_benchmark_config("closure:epsilon", common)});
+  const auto holds = holds_per_config(
+      bp, {parse_benchmark_config("paper", common), parse_benchmark_config("closure:epsilon", common)});
   RecordProperty("paper_holds", holds.at("paper"));
   RecordProperty("default_holds", holds.at("closure:epsilon"));
   EXPECT_GE(holds.at("closure:epsilon"), 6) << "of 8";

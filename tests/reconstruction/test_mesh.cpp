@@ -78,7 +78,10 @@ TEST(Mesh, ReadsTheYcbMeshes) {
     const TriangleMesh m = load_obj(e.path().string());
     EXPECT_GT(m.vertices.size(), 1000u);
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
-    for (const auto& v : m.vertices) { lo = lo.cwiseMin(v); hi = hi.cwiseMax(v); }
+    for (const auto& v : m.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
     EXPECT_NEAR((hi - lo).maxCoeff(), 0.19f, 0.03f);  // the mustard bottle is about 19 cm tall
   }
 }

@@ -58,7 +58,8 @@ void expect_closed(const ObjectModel& m) {
 
 /// The horizontal distance from the model frame's z axis to the true base centre.
 float axis_error_m(const Fit& f, const test::GeneratedScene& g) {
-  const Eigen::Vector3f base_O = f.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
+  const Eigen::Vector3f base_O =
+      f.model.X_CO.inverse() * (g.spec.X_WC.inverse() * g.spec.objects[0].X_WO.translation());
   return base_O.head<2>().norm();
 }
 
@@ -119,7 +120,8 @@ TEST(MirrorCompletion, RoundObjectsTakeTheirAxisFromTheCentreOfTheirVisibleArcs)
   }
   // Not round: a box keeps the search (its faces fit no circle).
   const auto box = generated("toothpaste");
-  EXPECT_EQ(fit(box, CompletionMethod::kMirror).model.mirror_shift_m, fit(box, CompletionMethod::kMirror, search_only()).model.mirror_shift_m);
+  EXPECT_EQ(fit(box, CompletionMethod::kMirror).model.mirror_shift_m,
+            fit(box, CompletionMethod::kMirror, search_only()).model.mirror_shift_m);
 }
 
 TEST(HeightFieldMesh, IsClosedAndFollowsTheSaucersDishWhereTheHullCannot) {

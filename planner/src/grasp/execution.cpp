@@ -9,6 +9,13 @@ namespace graspga {
 namespace {
 
 constexpr double kTouchM = 0.001;  // closing stops this close to the object or the table
+constexpr double kCloseStepRad = 0.01;    // a revolute DOF closes in steps of this
+constexpr double kCloseStepM = 0.0005;    // a prismatic DOF closes in steps of this
+constexpr double kApproachStepM = 0.001;  // the guarded approach moves in steps of this
+/// A standoff that is not clear opens the closing DOFs by these angles in turn (prismatic
+/// DOFs by the angle / kOpenRadPerM metres: 0.15 rad opens a gripper by 7.5 mm).
+constexpr double kStandoffOpenRad[] = {0.0, 0.15, 0.3, 0.5};
+constexpr double kOpenRadPerM = 20.0;
 
 /// Links moved by each joint: its child and everything below it.
 std::vector<std::vector<int>> links_below_joint(const HandModel& hand) {
@@ -110,7 +117,8 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   g.state = make_state(hand);
   g.dofs = start;
   for (std::size_t d = 0; d < hand.dofs.size(); ++d)
-    g.dofs[static_cast<Eigen::Index>(d)] = std::min(std::max(start[static_cast<Eigen::Index>(d)], hand.dofs[d].lower), hand.dofs[d].upper);
+    g.dofs[static_cast<Eigen::Index>(d)] =
+        std::min(std::max(start[static_cast<Eigen::Index>(d)], hand.dofs[d].lower), hand.dofs[d].upper);
   const auto below = links_below_joint(hand);
   // Per DOF: whether it still closes, and which of its couplings still move (a compliant DOF
   // stops only the joints whose links touch).
@@ -140,8 +148,9 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
     for (std::size_t d = 0; d < hand.dofs.size(); ++d) {
       if (!active[d]) continue;
       const Dof& dof = hand.dofs[d];
-      const bool prismatic = hand.joints[static_cast<std::size_t>(dof.couplings[0].joint)].type == JointType::kPrismatic;
-      const double delta = dof.close * (prismatic ? 0.0005 : 0.01);
+      const bool prismatic =
+          hand.joints[static_cast<std::size_t>(dof.couplings[0].joint)].type == JointType::kPrismatic;
+      const double delta = dof.close * (prismatic ? kCloseStepM : kCloseStepRad);
       const double old = g.dofs[static_cast<Eigen::Index>(d)];
       const double next = std::min(std::max(old + delta, dof.lower), dof.upper);
       if (next == old) {  // at its limit
@@ -164,9 +173,10 @@ ClosedGrasp close_hand(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
         for (int l : below[static_cast<std::size_t>(k.joint)]) {
           const auto li = static_cast<std::size_t>(l);
           const Link& link = hand.links[li];
-          const double lever = j.type == JointType::kPrismatic
-                                   ? 1.0
-                                   : (g.state.X_OL[li] * link.bound_center_L.cast<double>() - origin).norm() + link.bound_radius;
+          const double lever =
+              j.type == JointType::kPrismatic
+                  ? 1.0
+                  : (g.state.X_OL[li] * link.bound_center_L.cast<double>() - origin).norm() + link.bound_radius;
           if (std::find(moved_links.begin(), moved_links.end(), l) == moved_links.end()) moved_links.push_back(l);
           moved[li] += dq * lever;
         }
@@ -252,16 +262,17 @@ Eigen::VectorXd opened(const HandModel& hand, const Eigen::VectorXd& dofs, doubl
     const Dof& dof = hand.dofs[d];
     if (dof.close == 0) continue;
     const bool prismatic = hand.joints[static_cast<std::size_t>(dof.couplings[0].joint)].type == JointType::kPrismatic;
-    const double delta = -dof.close * (prismatic ? rad / 20.0 : rad);
-    out[static_cast<Eigen::Index>(d)] = std::min(std::max(dofs[static_cast<Eigen::Index>(d)] + delta, dof.lower), dof.upper);
+    const double delta = -dof.close * (prismatic ? rad / kOpenRadPerM : rad);
+    out[static_cast<Eigen::Index>(d)] =
+        std::min(std::max(dofs[static_cast<Eigen::Index>(d)] + delta, dof.lower), dof.upper);
   }
   return out;
 }
 
 }  // namespace
 
-Standoff make_standoff(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs, double distance_m,
-                       double clearance_m) {
+Standoff make_standoff(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs,
+                       double distance_m, double clearance_m) {
   const HandModel& hand = ev.hand();
   EvalWorkspace ws = ev.make_workspace();
   // Back along the approach direction, but never down towards the table (the table is known
@@ -272,7 +283,7 @@ Standoff make_standoff(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   back.normalize();
   const double table_clearance = ev.params().collision_clearance_m;
   for (double s : {distance_m, 0.5 * distance_m, 0.0}) {
-    for (double open : {0.0, 0.15, 0.3, 0.5}) {
+    for (double open : kStandoffOpenRad) {
       Standoff out;
       out.X_OB = X_OB;
       out.X_OB.translation() += s * back;
@@ -301,7 +312,7 @@ ClosedGrasp execute_grasp(const Evaluator& ev, const Eigen::Isometry3d& X_OB, co
   const Eigen::Vector3d a = direction_O.normalized();
   Eigen::Isometry3d X = X_OB;
   double travelled = 0;
-  const double step = 0.001;
+  const double step = kApproachStepM;
   TouchTest test(ev);  // every point of the hand moves `step` per step
   while (travelled + step <= max_approach_m + 1e-12) {
     Eigen::Isometry3d next = X;

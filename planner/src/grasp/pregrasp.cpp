@@ -24,18 +24,21 @@ PregraspCheck make_pregrasp(const Evaluator& ev, const CollisionChecker& fcl, Ev
   p.contact_delta_mm = ws.delta_mm;
   for (std::size_t i = 0; i < hand.contacts.size(); ++i)
     p.contact_distance_mm.push_back(
-        1000.0 * (ev.object().closest.points()[static_cast<std::size_t>(ws.nearest_point[i])].cast<double>() - ws.hand.contact_p_O[i]).norm());
+        1000.0 * (ev.object().closest.points()[static_cast<std::size_t>(ws.nearest_point[i])].cast<double>() -
+                  ws.hand.contact_p_O[i])
+                     .norm());
   return PregraspCheck::kOk;
 }
 
-PregraspSelection select_pregrasps(const Evaluator& ev, const CollisionChecker& fcl, const std::vector<Candidate>& candidates,
-                                   std::size_t top_k,
-                                   double max_q_mm, bool sort_by_fitness) {
+PregraspSelection select_pregrasps(const Evaluator& ev, const CollisionChecker& fcl,
+                                   const std::vector<Candidate>& candidates, std::size_t top_k, double max_q_mm,
+                                   bool sort_by_fitness) {
   PregraspSelection out;
   EvalWorkspace ws = ev.make_workspace();
   std::vector<Candidate> sorted = candidates;
   if (sort_by_fitness)
-    std::stable_sort(sorted.begin(), sorted.end(), [](const Candidate& a, const Candidate& b) { return a.fitness < b.fitness; });
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.fitness < b.fitness; });
   for (const Candidate& c : sorted) {
     if (out.pregrasps.size() >= top_k) break;
     if (c.collides) continue;

@@ -22,7 +22,8 @@ double shape_signed_distance(const CollisionShape& s, const Eigen::Vector3d& p_L
       const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - s.size.x(), std::abs(p.z()) - 0.5 * s.size.y());
       return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
     }
-    case ShapeType::kSphere: return p.norm() - s.size.x();
+    case ShapeType::kSphere:
+      return p.norm() - s.size.x();
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -67,7 +68,8 @@ HandCheckReport check_hand(const HandModel& hand) {
     const auto& c = hand.contacts[i];
     const Link& link = hand.links[static_cast<std::size_t>(c.link)];
     if (link.shapes.empty()) {
-      r.problems.push_back("contact " + std::to_string(i) + " is on link '" + link.name + "', which has no collision shape");
+      r.problems.push_back("contact " + std::to_string(i) + " is on link '" + link.name +
+                           "', which has no collision shape");
       continue;
     }
     const double d = link_signed_distance(link, c.p_L);
@@ -75,7 +77,8 @@ HandCheckReport check_hand(const HandModel& hand) {
       r.problems.push_back("contact " + std::to_string(i) + " on '" + link.name + "' is " + fmt(1000 * d) +
                            " mm from the link's surface (expected within 3 mm)");
     else if (link_signed_distance(link, c.p_L + 0.002 * c.n_L) <= d)
-      r.problems.push_back("contact " + std::to_string(i) + " on '" + link.name + "' has a normal pointing into the link");
+      r.problems.push_back("contact " + std::to_string(i) + " on '" + link.name +
+                           "' has a normal pointing into the link");
   }
   // Self-collision: at the rest posture (every DOF at the value nearest 0 within its limits,
   // the open hand) it is a modelling error; at the eigengrasp origin fingers may meet (the
@@ -84,7 +87,8 @@ HandCheckReport check_hand(const HandModel& hand) {
   HandState s = make_state(hand);
   Eigen::VectorXd rest(hand.dof_count());
   for (int i = 0; i < hand.dof_count(); ++i)
-    rest[i] = std::min(std::max(0.0, hand.dofs[static_cast<std::size_t>(i)].lower), hand.dofs[static_cast<std::size_t>(i)].upper);
+    rest[i] = std::min(std::max(0.0, hand.dofs[static_cast<std::size_t>(i)].lower),
+                       hand.dofs[static_cast<std::size_t>(i)].upper);
   forward_kinematics(hand, Eigen::Isometry3d::Identity(), rest, s);
   for (const auto& [a, b] : checker.check(s, true).self_pairs)
     r.problems.push_back("links '" + a + "' and '" + b + "' collide at the rest posture (DOFs nearest 0)");

@@ -27,7 +27,8 @@ constexpr double kSampleSpacing = 0.008;  // metres between collision samples on
 Eigen::Isometry3d to_iso(const urdf::Pose& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   return X;
 }
 
@@ -85,13 +86,17 @@ void add_samples(Link& link) {
   std::map<std::tuple<int, int, int>, std::vector<Eigen::Vector3f>> bins;
   for (const auto& p : pts)
     bins[{static_cast<int>(std::floor(p.x() / bin)), static_cast<int>(std::floor(p.y() / bin)),
-          static_cast<int>(std::floor(p.z() / bin))}].push_back(p);
+          static_cast<int>(std::floor(p.z() / bin))}]
+        .push_back(p);
   link.samples_L.clear();
   for (const auto& [key, group] : bins) {
     SamplePatch patch;
     patch.begin = static_cast<int>(link.samples_L.size());
     Eigen::Vector3f lo = group[0], hi = group[0];
-    for (const auto& p : group) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+    for (const auto& p : group) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
     patch.center_L = 0.5f * (lo + hi);
     for (const auto& p : group) {
       patch.radius = std::max(patch.radius, (p - patch.center_L).norm());
@@ -101,7 +106,10 @@ void add_samples(Link& link) {
     link.patches.push_back(patch);
   }
   Eigen::Vector3f lo = pts[0], hi = pts[0];
-  for (const auto& p : pts) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
   link.bound_center_L = 0.5f * (lo + hi);
   float r = 0;
   for (const auto& p : pts) r = std::max(r, (p - link.bound_center_L).norm());
@@ -154,9 +162,11 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
           break;
         }
         default:
-          fail(urdf_file, "link '" + ul->name + "': only box, cylinder and sphere collision geometry is supported (found a mesh)");
+          fail(urdf_file,
+               "link '" + ul->name + "': only box, cylinder and sphere collision geometry is supported (found a mesh)");
       }
-      if ((s.size.array() < 0).any() || !s.size.allFinite()) fail(urdf_file, "link '" + ul->name + "': negative shape size");
+      if ((s.size.array() < 0).any() || !s.size.allFinite())
+        fail(urdf_file, "link '" + ul->name + "': negative shape size");
       link.shapes.push_back(s);
     }
     hand.links.push_back(std::move(link));
@@ -170,11 +180,20 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
     j.X_PJ = to_iso(uj->parent_to_joint_origin_transform);
     Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
     switch (uj->type) {
-      case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
-      case urdf::Joint::CONTINUOUS: j.type = JointType::kRevolute; break;
-      case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
-      case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
-      default: fail(urdf_file, "joint '" + uj->name + "': floating and planar joints are not supported in a hand");
+      case urdf::Joint::REVOLUTE:
+        j.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        j.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        j.type = JointType::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        j.type = JointType::kFixed;
+        break;
+      default:
+        fail(urdf_file, "joint '" + uj->name + "': floating and planar joints are not supported in a hand");
     }
     if (j.type != JointType::kFixed) {
       if (!(axis.norm() > 0)) fail(urdf_file, "joint '" + uj->name + "' has a zero axis");
@@ -245,8 +264,10 @@ HandModel load_hand(const std::string& path) {
         DofCoupling c;
         const std::string jn = j["joint"].as<std::string>();
         c.joint = hand.joint_index(jn);
-        if (c.joint < 0) fail(path, "dof '" + dof.name + "' drives joint '" + jn + "', which " + hand.urdf_path + " does not have");
-        if (hand.joints[c.joint].type == JointType::kFixed) fail(path, "dof '" + dof.name + "' drives fixed joint '" + jn + "'");
+        if (c.joint < 0)
+          fail(path, "dof '" + dof.name + "' drives joint '" + jn + "', which " + hand.urdf_path + " does not have");
+        if (hand.joints[c.joint].type == JointType::kFixed)
+          fail(path, "dof '" + dof.name + "' drives fixed joint '" + jn + "'");
         c.ratio = j["ratio"] ? j["ratio"].as<double>() : 1.0;
         c.offset = j["offset"] ? j["offset"].as<double>() : 0.0;
         dof.couplings.push_back(c);
@@ -265,7 +286,8 @@ HandModel load_hand(const std::string& path) {
     const auto eg = y["eigengrasps"];
     const auto origin = eg["origin"].as<std::vector<double>>();
     if (static_cast<int>(origin.size()) != n)
-      fail(path, "eigengrasps.origin: expected " + std::to_string(n) + " values (one per dof), got " + std::to_string(origin.size()));
+      fail(path, "eigengrasps.origin: expected " + std::to_string(n) + " values (one per dof), got " +
+                     std::to_string(origin.size()));
     hand.eg_origin = Eigen::Map<const Eigen::VectorXd>(origin.data(), n);
     const auto vecs = eg["vectors"];
     if (!vecs || vecs.size() == 0) fail(path, "eigengrasps.vectors: at least one eigengrasp is needed");
@@ -276,7 +298,8 @@ HandModel load_hand(const std::string& path) {
         fail(path, "eigengrasps.vectors[" + std::to_string(r) + "]: expected " + std::to_string(n) + " values, got " +
                        std::to_string(v.size()));
       for (int c = 0; c < n; ++c) hand.eg_vectors(static_cast<Eigen::Index>(r), c) = v[static_cast<std::size_t>(c)];
-      if (hand.eg_vectors.row(static_cast<Eigen::Index>(r)).norm() == 0) fail(path, "eigengrasp " + std::to_string(r) + " is zero");
+      if (hand.eg_vectors.row(static_cast<Eigen::Index>(r)).norm() == 0)
+        fail(path, "eigengrasp " + std::to_string(r) + " is zero");
       hand.eg_names.push_back("EG" + std::to_string(r));
     }
     const auto lims = eg["amplitude_limits"];
@@ -284,7 +307,8 @@ HandModel load_hand(const std::string& path) {
     hand.eg_lower = Eigen::VectorXd::Constant(b, -4.0);
     hand.eg_upper = Eigen::VectorXd::Constant(b, 4.0);
     if (lims) {
-      if (static_cast<Eigen::Index>(lims.size()) != b) fail(path, "eigengrasps.amplitude_limits: one [lower, upper] per eigengrasp");
+      if (static_cast<Eigen::Index>(lims.size()) != b)
+        fail(path, "eigengrasps.amplitude_limits: one [lower, upper] per eigengrasp");
       for (Eigen::Index r = 0; r < b; ++r) {
         hand.eg_lower[r] = lims[static_cast<std::size_t>(r)][0].as<double>();
         hand.eg_upper[r] = lims[static_cast<std::size_t>(r)][1].as<double>();
@@ -338,7 +362,8 @@ std::vector<std::string> hand_search_path() {
       if (fs::is_directory(p)) dirs.push_back(fs::weakly_canonical(p).string());
   }
   const std::string bundled = std::string(GRASPGA_DATA_DIR) + "/hands";
-  if (fs::is_directory(bundled) && std::find(dirs.begin(), dirs.end(), fs::weakly_canonical(bundled).string()) == dirs.end())
+  if (fs::is_directory(bundled) &&
+      std::find(dirs.begin(), dirs.end(), fs::weakly_canonical(bundled).string()) == dirs.end())
     dirs.push_back(fs::weakly_canonical(bundled).string());
   return dirs;
 }
@@ -367,7 +392,7 @@ std::string find_hand(const std::string& name) {
   std::string known;
   for (const auto& p : list_hands()) known += (known.empty() ? "" : ", ") + fs::path(p).stem().string();
   throw Error(ErrorKind::kUsage, "unknown hand '" + name + "' (found: " + (known.empty() ? "none" : known) +
-                                    "; give a path to a sidecar .yaml or set GRASPGA_HAND_PATH)");
+                                     "; give a path to a sidecar .yaml or set GRASPGA_HAND_PATH)");
 }
 
 }  // namespace graspga

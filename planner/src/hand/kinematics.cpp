@@ -23,13 +23,14 @@ void eigengrasps_to_dofs(const HandModel& hand, const Eigen::Ref<const Eigen::Ve
   if (dofs.size() != hand.eg_origin.size()) dofs.resize(hand.eg_origin.size());
   dofs.noalias() = hand.eg_origin + hand.eg_vectors.transpose() * a;
   for (int i = 0; i < hand.dof_count(); ++i)
-    dofs[i] = std::min(std::max(dofs[i], hand.dofs[static_cast<std::size_t>(i)].lower), hand.dofs[static_cast<std::size_t>(i)].upper);
+    dofs[i] = std::min(std::max(dofs[i], hand.dofs[static_cast<std::size_t>(i)].lower),
+                       hand.dofs[static_cast<std::size_t>(i)].upper);
 }
 
 Eigen::VectorXd dofs_to_eigengrasps(const HandModel& hand, const Eigen::VectorXd& dofs) {
   if (dofs.size() != hand.eg_origin.size())
-    throw std::invalid_argument("dofs_to_eigengrasps: expected " + std::to_string(hand.eg_origin.size()) + " dofs, got " +
-                                std::to_string(dofs.size()));
+    throw std::invalid_argument("dofs_to_eigengrasps: expected " + std::to_string(hand.eg_origin.size()) +
+                                " dofs, got " + std::to_string(dofs.size()));
   return hand.eg_vectors.transpose().colPivHouseholderQr().solve(dofs - hand.eg_origin);
 }
 
@@ -49,12 +50,14 @@ double shape_lowest_z(const CollisionShape& s, const Eigen::Isometry3d& X) {
   const double zc = X.translation().z();
   switch (s.type) {
     case ShapeType::kBox:
-      return zc - 0.5 * (std::abs(R(2, 0)) * s.size.x() + std::abs(R(2, 1)) * s.size.y() + std::abs(R(2, 2)) * s.size.z());
+      return zc -
+             0.5 * (std::abs(R(2, 0)) * s.size.x() + std::abs(R(2, 1)) * s.size.y() + std::abs(R(2, 2)) * s.size.z());
     case ShapeType::kCylinder: {
       const double az = std::abs(R(2, 2));
       return zc - 0.5 * s.size.y() * az - s.size.x() * std::sqrt(std::max(0.0, 1 - az * az));
     }
-    case ShapeType::kSphere: return zc - s.size.x();
+    case ShapeType::kSphere:
+      return zc - s.size.x();
   }
   return zc;
 }
@@ -62,7 +65,8 @@ double shape_lowest_z(const CollisionShape& s, const Eigen::Isometry3d& X) {
 void forward_kinematics(const HandModel& hand, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs,
                         HandState& s) {
   for (int i = 0; i < hand.dof_count(); ++i)
-    s.dofs[i] = std::min(std::max(dofs[i], hand.dofs[static_cast<std::size_t>(i)].lower), hand.dofs[static_cast<std::size_t>(i)].upper);
+    s.dofs[i] = std::min(std::max(dofs[i], hand.dofs[static_cast<std::size_t>(i)].lower),
+                         hand.dofs[static_cast<std::size_t>(i)].upper);
   dofs_to_joints(hand, s.dofs, s.joints);
   forward_kinematics_joints(hand, X_OB, s.joints, s);
 }

@@ -38,11 +38,12 @@ std::vector<std::string> no_pregrasp_reasons(const GraspProblem& problem, const 
   const double aperture = open_aperture_m(hand);
   const double width = std::min(extent.x(), extent.y());
   if (width > aperture)
-    reasons.push_back("the object is " + mm(width) + " mm across, the open " + hand.name + " spans only " + mm(aperture) +
-                      " mm: try a larger hand");
+    reasons.push_back("the object is " + mm(width) + " mm across, the open " + hand.name + " spans only " +
+                      mm(aperture) + " mm: try a larger hand");
   if (r.search.best.collides && r.search.best.table_collision)
-    reasons.push_back("even the best candidate reaches into the table: check the table plane in segments output (--up), "
-                      "or try --space auto");
+    reasons.push_back(
+        "even the best candidate reaches into the table: check the table plane in segments output (--up), "
+        "or try --space auto");
   if (r.search.evaluations < 20000)
     reasons.push_back("the budget (" + std::to_string(r.search.evaluations) +
                       " evaluations) is small: try --evaluations 200000");
@@ -51,7 +52,8 @@ std::vector<std::string> no_pregrasp_reasons(const GraspProblem& problem, const 
                       std::to_string(static_cast<int>(params.selection.max_q_mm)) + " mm (best: " +
                       std::to_string(static_cast<int>(r.search.best.q_mm)) + " mm): the hand never got to the object");
   if (reasons.empty())
-    reasons.push_back("every candidate found collides with the object or the table: try another --seed or a larger budget");
+    reasons.push_back(
+        "every candidate found collides with the object or the table: try another --seed or a larger budget");
   return reasons;
 }
 
@@ -81,7 +83,8 @@ void diagnose(const GraspProblem& problem, const PlannerParams& params, PlanResu
     r.status = PlanStatus::kRankedByQ;
     return;
   }
-  const bool none_hold = std::none_of(r.grasps.begin(), r.grasps.end(), [](const PlannedGrasp& g) { return g.holds(); });
+  const bool none_hold =
+      std::none_of(r.grasps.begin(), r.grasps.end(), [](const PlannedGrasp& g) { return g.holds(); });
   const double eps = r.grasps.front().quality.epsilon;
   const double below = params.escalation.below;
   const bool weak = !none_hold && below > 0 && eps < below;
@@ -89,18 +92,23 @@ void diagnose(const GraspProblem& problem, const PlannerParams& params, PlanResu
   if (!none_hold && !weak) return;
   const double height = problem.object().extent_O_m.z();
   const std::string others = other_hands(problem.hand().name);
-  const std::string hint =
-      height < 0.03 ? "; the object is " + mm(height) + " mm tall, and flat objects are often beyond a hand (the bundled "
-                      "Barrett's open fingertips point inwards): try --hand " + others
-                    : "; try a larger budget (--evaluations), another --seed, or --hand " + others;
+  const std::string hint = height < 0.03 ? "; the object is " + mm(height) +
+                                               " mm tall, and flat objects are often beyond a hand (the bundled "
+                                               "Barrett's open fingertips point inwards): try --hand " +
+                                               others
+                                         : "; try a larger budget (--evaluations), another --seed, or --hand " + others;
   if (none_hold) {
-    r.warnings.push_back("none of the " + std::to_string(r.grasps.size()) + " grasps holds on the model (force closure "
-                         "with the closed hand collision-free): they are the nearest found" + hint);
+    r.warnings.push_back("none of the " + std::to_string(r.grasps.size()) +
+                         " grasps holds on the model (force closure "
+                         "with the closed hand collision-free): they are the nearest found" +
+                         hint);
   } else {
     std::ostringstream e;
     e << std::setprecision(2) << eps << " < " << below;
-    r.warnings.push_back("the best grasp holds on the model only weakly (epsilon " + e.str() + ", --escalate-below): a "
-                         "few millimetres of error in the model can undo it on the real object" + hint);
+    r.warnings.push_back("the best grasp holds on the model only weakly (epsilon " + e.str() +
+                         ", --escalate-below): a "
+                         "few millimetres of error in the model can undo it on the real object" +
+                         hint);
   }
 }
 

@@ -15,9 +15,12 @@ namespace {
 
 std::shared_ptr<fcl::CollisionGeometryd> make_shape(const CollisionShape& s) {
   switch (s.type) {
-    case ShapeType::kBox: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
-    case ShapeType::kCylinder: return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
-    case ShapeType::kSphere: return std::make_shared<fcl::Sphered>(s.size.x());
+    case ShapeType::kBox:
+      return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case ShapeType::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
+    case ShapeType::kSphere:
+      return std::make_shared<fcl::Sphered>(s.size.x());
   }
   return nullptr;
 }
@@ -47,7 +50,8 @@ CollisionChecker::CollisionChecker(const HandModel& hand, const TriangleMesh& me
     std::vector<fcl::Triangle> t;
     for (const auto& p : mesh.vertices) v.emplace_back(p.cast<double>());
     for (const auto& tri : mesh.triangles)
-      t.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]), static_cast<std::size_t>(tri[2]));
+      t.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
+                     static_cast<std::size_t>(tri[2]));
     impl_->object->beginModel();
     impl_->object->addSubModel(v, t);
     impl_->object->endModel();
@@ -77,8 +81,14 @@ CollisionReport CollisionChecker::check(const HandState& state, bool self_collis
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
     bool hit = false;
     for (const auto& o : objs[l]) {
-      if (object && collide(o, *object)) { r.object = true; hit = true; }
-      if (impl_->table && collide(o, table)) { r.table = true; hit = true; }
+      if (object && collide(o, *object)) {
+        r.object = true;
+        hit = true;
+      }
+      if (impl_->table && collide(o, table)) {
+        r.table = true;
+        hit = true;
+      }
     }
     if (hit) r.links.push_back(hand.links[l].name);
   }

@@ -4,7 +4,8 @@
 
 namespace graspga {
 
-Evaluator::Evaluator(const HandModel& hand, const ObjectGeometry& object, const SearchSpace& space, QualityParams params)
+Evaluator::Evaluator(const HandModel& hand, const ObjectGeometry& object, const SearchSpace& space,
+                     QualityParams params)
     : hand_(hand), object_(object), space_(space), params_(params), potential_(params.potential_friction) {}
 
 EvalWorkspace Evaluator::make_workspace() const {

@@ -128,7 +128,8 @@ ClosestPointGrid::ClosestPointGrid(const std::vector<Eigen::Vector3f>& points, f
   for (std::size_t k = 0; k < buckets_.size(); ++k) bucket_start_[k + 1] += bucket_start_[k];
   bucket_points_.resize(points_.size());
   std::vector<std::int32_t> fill(bucket_start_.begin(), bucket_start_.end() - 1);
-  for (std::size_t i = 0; i < points_.size(); ++i) bucket_points_[static_cast<std::size_t>(fill[key[i]]++)] = static_cast<std::int32_t>(i);
+  for (std::size_t i = 0; i < points_.size(); ++i)
+    bucket_points_[static_cast<std::size_t>(fill[key[i]]++)] = static_cast<std::int32_t>(i);
   spec_ = GridSpec::around(lo, hi, margin, h);
   std::vector<float> f(spec_.size(), kInf);
   nearest_.assign(spec_.size(), -1);
@@ -163,8 +164,12 @@ int ClosestPointGrid::nearest(const Eigen::Vector3f& p) const {
   if (best_d > exact_band_m_ * exact_band_m_) return best;
   // Near the surface: every point within the current best distance, bucket by bucket.
   const float r = std::sqrt(best_d);
-  const Eigen::Vector3i lo = ((p - buckets_.origin).array() - r).cwiseQuotient(Eigen::Array3f::Constant(bucket_m_)).floor().cast<int>().max(0);
-  const Eigen::Vector3i hi = ((p - buckets_.origin).array() + r).cwiseQuotient(Eigen::Array3f::Constant(bucket_m_)).floor().cast<int>()
+  const Eigen::Vector3i lo =
+      ((p - buckets_.origin).array() - r).cwiseQuotient(Eigen::Array3f::Constant(bucket_m_)).floor().cast<int>().max(0);
+  const Eigen::Vector3i hi = ((p - buckets_.origin).array() + r)
+                                 .cwiseQuotient(Eigen::Array3f::Constant(bucket_m_))
+                                 .floor()
+                                 .cast<int>()
                                  .min((buckets_.dims - Eigen::Vector3i::Ones()).array());
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
@@ -188,8 +193,8 @@ SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, f
   bounds(mesh.vertices, lo, hi);
   spec_ = GridSpec::around(lo, hi, margin, h);
   // Unsigned distance: to dense surface samples (spacing about h / 2).
-  const std::size_t n = static_cast<std::size_t>(
-      std::clamp(mesh.surface_area() / (0.25 * double(h) * h), 1000.0, 400000.0));
+  const std::size_t n =
+      static_cast<std::size_t>(std::clamp(mesh.surface_area() / (0.25 * double(h) * h), 1000.0, 400000.0));
   std::vector<Eigen::Vector3f> samples = sample_surface(mesh, n, 7);
   for (const auto& v : mesh.vertices) samples.push_back(v);
   std::vector<float> f(spec_.size(), kInf);
@@ -226,7 +231,8 @@ SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, f
     const int y0 = std::max(0, static_cast<int>(std::floor((tlo.y() - spec_.origin.y()) / h)));
     const int y1 = std::min(spec_.dims.y() - 1, static_cast<int>(std::ceil((thi.y() - spec_.origin.y()) / h)));
     for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) column_tris[static_cast<std::size_t>(y) * spec_.dims.x() + x].push_back(static_cast<int>(t));
+      for (int x = x0; x <= x1; ++x)
+        column_tris[static_cast<std::size_t>(y) * spec_.dims.x() + x].push_back(static_cast<int>(t));
   }
   std::vector<float> hits;
   for (int y = 0; y < spec_.dims.y(); ++y)
@@ -270,9 +276,12 @@ void SignedDistanceGrid::update_slope_bound() {
         float m[3] = {0, 0, 0};
         for (int b = 0; b < 2; ++b)
           for (int a = 0; a < 2; ++a) {
-            m[0] = std::max(m[0], std::abs(sdf_[spec_.linear({x + 1, y + a, z + b})] - sdf_[spec_.linear({x, y + a, z + b})]));
-            m[1] = std::max(m[1], std::abs(sdf_[spec_.linear({x + a, y + 1, z + b})] - sdf_[spec_.linear({x + a, y, z + b})]));
-            m[2] = std::max(m[2], std::abs(sdf_[spec_.linear({x + a, y + b, z + 1})] - sdf_[spec_.linear({x + a, y + b, z})]));
+            m[0] = std::max(
+                m[0], std::abs(sdf_[spec_.linear({x + 1, y + a, z + b})] - sdf_[spec_.linear({x, y + a, z + b})]));
+            m[1] = std::max(
+                m[1], std::abs(sdf_[spec_.linear({x + a, y + 1, z + b})] - sdf_[spec_.linear({x + a, y, z + b})]));
+            m[2] = std::max(
+                m[2], std::abs(sdf_[spec_.linear({x + a, y + b, z + 1})] - sdf_[spec_.linear({x + a, y + b, z})]));
           }
         worst2 = std::max(worst2, m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
       }
@@ -298,7 +307,8 @@ float SignedDistanceGrid::distance(const Eigen::Vector3f& p) const {
   const Eigen::Vector3f top = (spec_.dims - Eigen::Vector3i::Ones()).cast<float>();
   const Eigen::Vector3f q = u.cwiseMax(Eigen::Vector3f::Zero()).cwiseMin(top);
   const float outside = (u - q).norm() * spec_.cell_m;
-  const Eigen::Vector3i c0 = q.array().floor().cast<int>().min((spec_.dims - 2 * Eigen::Vector3i::Ones()).array()).max(0);
+  const Eigen::Vector3i c0 =
+      q.array().floor().cast<int>().min((spec_.dims - 2 * Eigen::Vector3i::Ones()).array()).max(0);
   const Eigen::Vector3f t = q - c0.cast<float>();
   auto at = [&](int dx, int dy, int dz) { return sdf_[spec_.linear(c0 + Eigen::Vector3i(dx, dy, dz))]; };
   const float c00 = at(0, 0, 0) * (1 - t.x()) + at(1, 0, 0) * t.x();

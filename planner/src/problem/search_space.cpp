@@ -39,8 +39,8 @@ SearchSpace SearchSpace::paper(const HandModel& hand) {
 SearchSpace SearchSpace::scaled_to_object(const HandModel& hand, const Eigen::Vector3d& extent) {
   const double reach_mm = 1000 * hand_reach_m(hand) + 10;
   SearchSpace s;
-  s.bounds_ = pose_bounds(hand, 500 * extent.x() + reach_mm, 500 * extent.y() + reach_mm, 0.0,
-                          1000 * extent.z() + reach_mm);
+  s.bounds_ =
+      pose_bounds(hand, 500 * extent.x() + reach_mm, 500 * extent.y() + reach_mm, 0.0, 1000 * extent.z() + reach_mm);
   return s;
 }
 
@@ -61,8 +61,8 @@ std::vector<double> SearchSpace::genes_for(const Eigen::Isometry3d& X_OA, const 
   if (axis.z() < -1.0) axis = -axis;
   const double theta = std::acos(std::max(-1.0, std::min(1.0, axis.z())));
   const double phi = std::atan2(axis.y(), axis.x());
-  std::vector<double> g{1000 * X_OA.translation().x(), 1000 * X_OA.translation().y(), 1000 * X_OA.translation().z(),
-                        theta, phi, alpha};
+  std::vector<double> g{
+      1000 * X_OA.translation().x(), 1000 * X_OA.translation().y(), 1000 * X_OA.translation().z(), theta, phi, alpha};
   for (int i = 0; i < a.size(); ++i) g.push_back(a[i]);
   return g;
 }

@@ -15,7 +15,8 @@ class RandomPlanner final : public Optimizer {
   RandomPlanner(int batch, std::size_t list) : batch_(std::max(1, batch)), list_(list) {}
   std::string name() const override { return "random"; }
 
-  OptimizerResult run(Objective& obj, const Termination& stop, std::uint64_t seed, const ProgressCallback& progress) override {
+  OptimizerResult run(Objective& obj, const Termination& stop, std::uint64_t seed,
+                      const ProgressCallback& progress) override {
     OptimizerResult result;
     result.planner = name();
     detail::RunRecorder rec(stop, progress, result);
@@ -30,14 +31,14 @@ class RandomPlanner final : public Optimizer {
     std::int64_t evaluations = 0;
     do {
       const int count = static_cast<int>(std::min<std::int64_t>(batch_, rec.remaining_evaluations()));
-      for (int k = 0; k < count; ++k)
-        ga::uniform_genes(b, rng, genes.data() + static_cast<std::size_t>(k) * D);
+      for (int k = 0; k < count; ++k) ga::uniform_genes(b, rng, genes.data() + static_cast<std::size_t>(k) * D);
       obj.evaluate(genes.data(), static_cast<std::size_t>(count), c.data());
       for (int k = 0; k < count; ++k) {
         c[static_cast<std::size_t>(k)].genes.assign(genes.begin() + static_cast<std::ptrdiff_t>(k * D),
                                                     genes.begin() + static_cast<std::ptrdiff_t>((k + 1) * D));
         if (c[static_cast<std::size_t>(k)].fitness < best.fitness) best = c[static_cast<std::size_t>(k)];
-        if (c[static_cast<std::size_t>(k)].fitness < best_list.worst()) best_list.offer(c[static_cast<std::size_t>(k)], obj);
+        if (c[static_cast<std::size_t>(k)].fitness < best_list.worst())
+          best_list.offer(c[static_cast<std::size_t>(k)], obj);
       }
       evaluations += count;
       rec.record(c.data(), static_cast<std::size_t>(count), evaluations, best.fitness);
@@ -57,7 +58,8 @@ class SimulatedAnnealing final : public Optimizer {
   explicit SimulatedAnnealing(const SaParams& p) : p_(p) {}
   std::string name() const override { return "sa"; }
 
-  OptimizerResult run(Objective& obj, const Termination& stop, std::uint64_t seed, const ProgressCallback& progress) override {
+  OptimizerResult run(Objective& obj, const Termination& stop, std::uint64_t seed,
+                      const ProgressCallback& progress) override {
     OptimizerResult result;
     result.planner = name();
     detail::RunRecorder rec(stop, progress, result);

@@ -18,7 +18,8 @@ class GeneticAlgorithm final : public Optimizer {
   }
   std::string name() const override { return "ga"; }
 
-  OptimizerResult run(Objective& obj, const Termination& stop, std::uint64_t seed, const ProgressCallback& progress) override {
+  OptimizerResult run(Objective& obj, const Termination& stop, std::uint64_t seed,
+                      const ProgressCallback& progress) override {
     OptimizerResult result;
     result.planner = name();
     detail::RunRecorder rec(stop, progress, result);
@@ -32,8 +33,7 @@ class GeneticAlgorithm final : public Optimizer {
 
     // Initial population: a random number for each gene within its range.
     std::vector<double> genes(static_cast<std::size_t>(N) * D);
-    for (int k = 0; k < N; ++k)
-      ga::uniform_genes(b, rng, genes.data() + static_cast<std::size_t>(k) * D);
+    for (int k = 0; k < N; ++k) ga::uniform_genes(b, rng, genes.data() + static_cast<std::size_t>(k) * D);
     std::vector<Candidate> pop(static_cast<std::size_t>(N));
     obj.evaluate(genes.data(), static_cast<std::size_t>(N), pop.data());
     for (int k = 0; k < N; ++k)
@@ -54,7 +54,8 @@ class GeneticAlgorithm final : public Optimizer {
       for (int k = 0; k < N; ++k) fitness[static_cast<std::size_t>(k)] = pop[static_cast<std::size_t>(k)].fitness;
       const std::vector<int> pool = ga::tournament_without_replacement(fitness, p_.tournament_size, rng);
       // Offspring: pairs of parents, crossover with p_c, then mutation of each gene with p_m.
-      const int count = static_cast<int>(std::min<std::int64_t>(n, std::max<std::int64_t>(2, rec.remaining_evaluations())));
+      const int count =
+          static_cast<int>(std::min<std::int64_t>(n, std::max<std::int64_t>(2, rec.remaining_evaluations())));
       for (int i = 0; i + 1 < n; i += 2) {
         const double* p1 = pop[static_cast<std::size_t>(pool[static_cast<std::size_t>(i)])].genes.data();
         const double* p2 = pop[static_cast<std::size_t>(pool[static_cast<std::size_t>(i) + 1])].genes.data();
@@ -75,11 +76,13 @@ class GeneticAlgorithm final : public Optimizer {
                                                        child.begin() + static_cast<std::ptrdiff_t>((k + 1) * D));
       evaluations += count;
       // A budget that ends mid-generation: the unevaluated children keep their parents.
-      for (int k = count; k < n; ++k) next[static_cast<std::size_t>(k)] = pop[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])];
+      for (int k = count; k < n; ++k)
+        next[static_cast<std::size_t>(k)] = pop[static_cast<std::size_t>(pool[static_cast<std::size_t>(k)])];
       // Elitism: the two best of {current elitists, the offspring's best two} go last.
       const auto [o1, o2] = best_two(next, 0, static_cast<std::size_t>(count));
       Candidate cand[4] = {elite1, elite2, next[o1], next[o2]};
-      std::stable_sort(std::begin(cand), std::end(cand), [](const Candidate& a, const Candidate& c) { return a.fitness < c.fitness; });
+      std::stable_sort(std::begin(cand), std::end(cand),
+                       [](const Candidate& a, const Candidate& c) { return a.fitness < c.fitness; });
       elite1 = cand[0];
       elite2 = cand[1];
       next[static_cast<std::size_t>(n)] = elite1;
@@ -97,7 +100,8 @@ class GeneticAlgorithm final : public Optimizer {
   }
 
  private:
-  static std::pair<std::size_t, std::size_t> best_two(const std::vector<Candidate>& c, std::size_t begin, std::size_t end) {
+  static std::pair<std::size_t, std::size_t> best_two(const std::vector<Candidate>& c, std::size_t begin,
+                                                      std::size_t end) {
     std::size_t a = begin, b = begin + 1 < end ? begin + 1 : begin;
     if (c[b].fitness < c[a].fitness) std::swap(a, b);
     for (std::size_t k = begin + 2; k < end; ++k) {

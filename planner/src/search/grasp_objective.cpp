@@ -30,7 +30,8 @@ struct GraspObjective::Pool {
     c.penetration_mm = e.penetration_mm;
     double f = e.q_mm;
     if (objective.kind == ObjectiveKind::kOpposition) f += objective.opposition_weight_mm * e.imbalance;
-    if (objective.kind == ObjectiveKind::kClosure) f -= objective.closure_weight_mm * std::max(0.0, e.potential_epsilon);
+    if (objective.kind == ObjectiveKind::kClosure)
+      f -= objective.closure_weight_mm * std::max(0.0, e.potential_epsilon);
     c.fitness = e.collides ? f + penalty.offset_mm + penalty.per_mm * e.penetration_mm : f;
   }
   std::vector<EvalWorkspace> ws;  // one per thread, index 0 = the caller
@@ -47,9 +48,11 @@ struct GraspObjective::Pool {
   void slice(int t) {
     const std::size_t T = ws.size();
     const std::size_t D = ev->space().dimension();
-    const std::size_t begin = count * static_cast<std::size_t>(t) / T, end = count * static_cast<std::size_t>(t + 1) / T;
+    const std::size_t begin = count * static_cast<std::size_t>(t) / T,
+                      end = count * static_cast<std::size_t>(t + 1) / T;
     const EvalExtras x = extras();
-    for (std::size_t k = begin; k < end; ++k) fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], x), out[k]);
+    for (std::size_t k = begin; k < end; ++k)
+      fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], x), out[k]);
   }
 
   void worker(int t) {
@@ -110,7 +113,6 @@ GraspObjective::GraspObjective(const Evaluator& ev, int threads, ObjectiveParams
 
 GraspObjective::~GraspObjective() = default;
 
-
 const GeneBounds& GraspObjective::bounds() const { return evaluator_.space().bounds(); }
 
 int GraspObjective::threads() const { return static_cast<int>(pool_->ws.size()); }
@@ -139,16 +141,15 @@ void GraspObjective::repair(double* g) const {
     if (i < 3 || i > 5) g[i] = std::min(std::max(g[i], b.lower[i]), b.upper[i]);
 }
 
-void GraspObjective::evaluate(const double* genes, std::size_t count, Candidate* out) {
-  pool_->run(genes, count, out);
-}
+void GraspObjective::evaluate(const double* genes, std::size_t count, Candidate* out) { pool_->run(genes, count, out); }
 
 double GraspObjective::distance(const double* a, const double* b) const {
   auto rotation = [](const double* g) {
     const double st = std::sin(g[3]);
     return Eigen::AngleAxisd(g[5], Eigen::Vector3d(st * std::cos(g[4]), st * std::sin(g[4]), std::cos(g[3])));
   };
-  const double dt = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+  const double dt =
+      std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
   const double r_mm = std::max(1.0, 1000.0 * evaluator_.object().radius_m);
   const Eigen::AngleAxisd rel(Eigen::Quaterniond(rotation(a)).inverse() * Eigen::Quaterniond(rotation(b)));
   return std::max(dt / r_mm, 0.5 * std::abs(rel.angle()) / M_PI);

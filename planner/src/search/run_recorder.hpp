@@ -11,7 +11,8 @@ class RunRecorder {
  public:
   RunRecorder(const Termination& stop, const ProgressCallback& progress, OptimizerResult& result)
       : stop_(stop), progress_(progress), result_(result), t0_(std::chrono::steady_clock::now()) {
-    if (!stop.any_set()) throw std::invalid_argument("no termination condition set (evaluations, generations, time or convergence)");
+    if (!stop.any_set())
+      throw std::invalid_argument("no termination condition set (evaluations, generations, time or convergence)");
   }
 
   /// One generation: the fitness values of its new candidates, the best so far.
@@ -45,8 +46,10 @@ class RunRecorder {
   /// True when a condition is met; sets the result's status and time.
   bool done() {
     result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    if (stop_.max_evaluations > 0 && result_.evaluations >= stop_.max_evaluations) return finish(OptimizerStatus::kEvaluations);
-    if (stop_.max_generations > 0 && result_.generations >= stop_.max_generations) return finish(OptimizerStatus::kGenerations);
+    if (stop_.max_evaluations > 0 && result_.evaluations >= stop_.max_evaluations)
+      return finish(OptimizerStatus::kEvaluations);
+    if (stop_.max_generations > 0 && result_.generations >= stop_.max_generations)
+      return finish(OptimizerStatus::kGenerations);
     if (stop_.max_seconds > 0 && result_.seconds >= stop_.max_seconds) return finish(OptimizerStatus::kTime);
     if (stop_.stall_generations > 0 && result_.generations - stall_since_ >= stop_.stall_generations)
       return finish(OptimizerStatus::kConverged);
@@ -55,7 +58,8 @@ class RunRecorder {
 
   /// Evaluations still allowed (for the last, partial batch).
   std::int64_t remaining_evaluations() const {
-    return stop_.max_evaluations > 0 ? stop_.max_evaluations - result_.evaluations : std::numeric_limits<std::int64_t>::max();
+    return stop_.max_evaluations > 0 ? stop_.max_evaluations - result_.evaluations
+                                     : std::numeric_limits<std::int64_t>::max();
   }
 
  private:

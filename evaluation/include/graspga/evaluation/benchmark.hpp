@@ -93,7 +93,7 @@ struct BenchmarkSummary {
   std::vector<std::string> objects;
   std::map<Key, Tally> tally;
   std::map<Key, std::map<std::string, std::pair<int, int>>> holds_by_object;  ///< object -> (holds, scenes)
-  std::map<Key, CandidateTally> candidates;  ///< with all_candidates
+  std::map<Key, CandidateTally> candidates;                                   ///< with all_candidates
   /// The tables of summary.md.
   std::string markdown() const;
 };

@@ -15,7 +15,7 @@
 
 namespace graspga::scenegen {
 
-using graspga::make_box;         // shape builders live in reconstruction/mesh.hpp
+using graspga::make_box;  // shape builders live in reconstruction/mesh.hpp
 using graspga::make_revolution;
 
 /// The paper's objects (sizes in docs/data.md): "glass" (72 mm x 120 mm tumbler),
@@ -33,7 +33,7 @@ TriangleMesh benchmark_object_mesh(const std::string& name, const std::string& y
 
 struct SceneObject {
   std::string name;
-  TriangleMesh mesh_O;        ///< in the object's own frame, base on z = 0
+  TriangleMesh mesh_O;  ///< in the object's own frame, base on z = 0
   Eigen::Isometry3f X_WO = Eigen::Isometry3f::Identity();
   Rgb8 color{200, 200, 200};
 };
@@ -69,9 +69,9 @@ struct Rendering {
 
 /// Options for make_tabletop_scene().
 struct ViewParams {
-  double distance_m = 0.8;       ///< camera to the object's mid-height point
-  double elevation_deg = 45.0;   ///< above the table plane
-  double azimuth_deg = 0.0;      ///< about world z; 0 looks along +x
+  double distance_m = 0.8;      ///< camera to the object's mid-height point
+  double elevation_deg = 45.0;  ///< above the table plane
+  double azimuth_deg = 0.0;     ///< about world z; 0 looks along +x
   double object_yaw_deg = 0.0;
 };
 
@@ -83,8 +83,7 @@ std::uint64_t scene_seed(std::uint64_t seed, int view);
 
 /// Objects stood on the table in a row along y (spaced by their sizes), camera looking at
 /// the middle, Kinect intrinsics (525 px, 640 x 480).
-SceneSpec make_tabletop_scene(const std::vector<std::string>& object_names, const ViewParams& view,
-                              std::uint64_t seed);
+SceneSpec make_tabletop_scene(const std::vector<std::string>& object_names, const ViewParams& view, std::uint64_t seed);
 /// The same with given meshes (e.g. YCB models), each recentred: base on z = 0, footprint
 /// box centred on the axis.
 SceneSpec make_tabletop_scene(const std::vector<std::pair<std::string, TriangleMesh>>& objects, const ViewParams& view,

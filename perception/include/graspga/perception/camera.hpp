@@ -25,15 +25,13 @@ struct CameraIntrinsics {
 CameraIntrinsics load_intrinsics(const std::string& path);
 
 /// Writes a ROS camera_info YAML (what the sample generator ships next to its images).
-void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K,
-                           const std::string& camera_name);
+void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, const std::string& camera_name);
 
 /// Back-projects a depth image to an organized cloud in the camera optical frame:
 /// z = depth, x = (u - cx) z / fx, y = (v - cy) z / fy. Invalid pixels become NaN points.
 /// `rgb`, if given and non-empty, colours the points and must have the depth image's size.
 /// @throws Error(kBadInput) when the sizes of image, intrinsics and rgb disagree.
-Cloud depth_to_cloud(const DepthImage& depth, const CameraIntrinsics& K,
-                     const RgbImage* rgb = nullptr);
+Cloud depth_to_cloud(const DepthImage& depth, const CameraIntrinsics& K, const RgbImage* rgb = nullptr);
 
 /// Projects a camera-frame point to pixel coordinates; nullopt when z <= 0.
 std::optional<Eigen::Vector2d> project(const CameraIntrinsics& K, const Eigen::Vector3f& p_C);

@@ -11,11 +11,11 @@
 namespace graspga {
 
 struct InputSpec {
-  std::string path;             ///< .pcd, .ply, or a depth image (.png .tif .tiff .exr)
-  std::string intrinsics_path;  ///< ROS camera_info or OpenCV YAML; for depth images
+  std::string path;                            ///< .pcd, .ply, or a depth image (.png .tif .tiff .exr)
+  std::string intrinsics_path;                 ///< ROS camera_info or OpenCV YAML; for depth images
   std::optional<CameraIntrinsics> intrinsics;  ///< from --fx --fy --cx --cy; wins over the file
-  std::string rgb_path;         ///< optional colour image, same size as the depth image
-  double depth_units_per_m = 1000.0;  ///< 16-bit depth units per metre (1000 = mm, TUM: 5000)
+  std::string rgb_path;                        ///< optional colour image, same size as the depth image
+  double depth_units_per_m = 1000.0;           ///< 16-bit depth units per metre (1000 = mm, TUM: 5000)
 };
 
 struct LoadedInput {

@@ -34,13 +34,11 @@ RgbImage load_rgb_image(const std::string& path);
 /// Writers. They throw Error(kOutput) when the file cannot be written.
 void save_depth_png_mm(const std::string& path, const DepthImage& depth);
 void save_rgb_png(const std::string& path, const RgbImage& image);
-void save_label_png(const std::string& path, int width, int height,
-                    const std::vector<std::uint16_t>& labels);
+void save_label_png(const std::string& path, int width, int height, const std::vector<std::uint16_t>& labels);
 /// Binary-compressed PCD with x y z, plus rgb / normals when the cloud has them.
 void save_cloud_pcd(const std::string& path, const Cloud& cloud);
 /// Unorganized PCD with x y z and an extra `label` field (uint32), in the cloud's order.
-void save_labeled_pcd(const std::string& path, const Cloud& cloud,
-                      const std::vector<std::uint16_t>& labels);
+void save_labeled_pcd(const std::string& path, const Cloud& cloud, const std::vector<std::uint16_t>& labels);
 
 /// Checks that `path` exists, is a regular file, is readable and is not empty.
 /// @throws Error(kBadInput) naming the problem.

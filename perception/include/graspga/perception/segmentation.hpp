@@ -53,7 +53,7 @@ struct ClusterParams {
 struct TargetSelector {
   enum class Mode { kLargest, kNearest, kIndex, kPixel };
   Mode mode = Mode::kLargest;
-  int index = 0;          ///< with kIndex: the object id (0-based, as in segments.json)
+  int index = 0;                 ///< with kIndex: the object id (0-based, as in segments.json)
   int pixel_u = 0, pixel_v = 0;  ///< with kPixel: a pixel of an organized input
   /// Parses "largest", "nearest" or an integer K. @throws Error(kUsage).
   static TargetSelector parse(const std::string& text);
@@ -75,13 +75,13 @@ struct Plane {
 
 /// One object above the table.
 struct ObjectSegment {
-  int id = 0;                                ///< 0-based, in order of decreasing point count
-  std::vector<Eigen::Vector3f> points_C;     ///< downsampled object points, metres
-  std::vector<Eigen::Vector3f> normals_C;    ///< unit normals, oriented towards the camera
+  int id = 0;                              ///< 0-based, in order of decreasing point count
+  std::vector<Eigen::Vector3f> points_C;   ///< downsampled object points, metres
+  std::vector<Eigen::Vector3f> normals_C;  ///< unit normals, oriented towards the camera
   Eigen::Vector3f centroid_C{0, 0, 0};
   Eigen::Vector3f bbox_min_C{0, 0, 0}, bbox_max_C{0, 0, 0};  ///< axis-aligned, camera frame
-  float height_m = 0;                        ///< highest point above the table
-  std::size_t input_point_count = 0;         ///< input points labelled with this object
+  float height_m = 0;                                        ///< highest point above the table
+  std::size_t input_point_count = 0;                         ///< input points labelled with this object
 };
 
 struct StageTimes {

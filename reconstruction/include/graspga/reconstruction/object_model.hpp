@@ -74,8 +74,8 @@ struct ObjectModel {
   Eigen::Vector3f extent_O{0, 0, 0};  ///< box size along O's axes, metres
   float radius_m = 0;                 ///< largest distance from the points' centroid to a point
   Eigen::Vector3f table_normal_C{0, 0, 0};
-  float table_d = 0;                  ///< table plane: table_normal_C . p + table_d = 0
-  double mirror_shift_m = 0;          ///< where the completion put its axis (0 without completion)
+  float table_d = 0;          ///< table plane: table_normal_C . p + table_d = 0
+  double mirror_shift_m = 0;  ///< where the completion put its axis (0 without completion)
   std::size_t observed_count() const;
   /// Points and normals expressed in O.
   std::vector<Eigen::Vector3f> points_O() const;

@@ -14,7 +14,7 @@ namespace graspga {
 struct ClosedGrasp {
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< hand base after the approach
   double approach_m = 0;  ///< distance travelled along the approach direction before closing
-  Eigen::VectorXd dofs;  ///< after closing (where each DOF's drive stopped)
+  Eigen::VectorXd dofs;   ///< after closing (where each DOF's drive stopped)
   std::vector<GraspContact> contacts;
   std::vector<std::string> contact_links;
   int steps = 0;
@@ -28,8 +28,8 @@ struct ClosedGrasp {
 /// its distance-grid samples comes within 1 mm, or the evaluator's clearance if smaller) or
 /// the table, or the DOF reaches its limit; the others go on. A compliant DOF stops only the
 /// joints that move a touching link and closes on with the rest (the Barrett's break-away:
-/// a blocked proximal link, the distal joint closes on). Contacts: per touching link, the sample nearest the object in each patch
-/// that touches, projected on the surface, with the surface normal from the distance grid.
+/// a blocked proximal link, the distal joint closes on). Contacts: per touching link, the sample nearest the object in
+/// each patch that touches, projected on the surface, with the surface normal from the distance grid.
 ClosedGrasp close_hand(const Evaluator& evaluator, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& pregrasp_dofs);
 
 /// The hand's approach direction (z of its approach frame A) in O for a base pose.
@@ -42,8 +42,8 @@ struct Standoff {
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
   Eigen::VectorXd dofs;
   Eigen::Vector3d approach_O = Eigen::Vector3d::UnitZ();  ///< unit direction of the guarded approach, in O
-  double distance_m = 0;  ///< how far it was backed off (against approach_O)
-  bool clear = false;     ///< no link within the requested clearance of the object or the table
+  double distance_m = 0;                                  ///< how far it was backed off (against approach_O)
+  bool clear = false;  ///< no link within the requested clearance of the object or the table
 };
 /// Backs the hand off by `distance_m` against its approach direction (its downward part
 /// dropped: never towards the table) and, if a link is still within `clearance_m` of the

@@ -14,11 +14,11 @@
 namespace graspga {
 
 struct Pregrasp {
-  std::vector<double> genes;            ///< in the search space's units (mm, rad)
+  std::vector<double> genes;                               ///< in the search space's units (mm, rad)
   Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();  ///< hand base in the object frame, metres
   Eigen::VectorXd amplitudes, dofs, joints;
-  double q_mm = 0;                      ///< the paper's Q (mean over contacts)
-  std::vector<double> contact_delta_mm; ///< per virtual contact
+  double q_mm = 0;                          ///< the paper's Q (mean over contacts)
+  std::vector<double> contact_delta_mm;     ///< per virtual contact
   std::vector<double> contact_distance_mm;  ///< distance part of each delta
 };
 
@@ -45,6 +45,7 @@ PregraspCheck make_pregrasp(const Evaluator& evaluator, const CollisionChecker& 
 /// They are examined best fitness first, or in the given order with `sort_by_fitness` false.
 PregraspSelection select_pregrasps(const Evaluator& evaluator, const CollisionChecker& fcl,
                                    const std::vector<Candidate>& candidates, std::size_t top_k,
-                                   double max_q_mm = std::numeric_limits<double>::infinity(), bool sort_by_fitness = true);
+                                   double max_q_mm = std::numeric_limits<double>::infinity(),
+                                   bool sort_by_fitness = true);
 
 }  // namespace graspga

@@ -12,8 +12,8 @@
 namespace graspga {
 
 struct GraspContact {
-  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();  ///< on the object surface
-  Eigen::Vector3d n_O = Eigen::Vector3d::UnitZ(); ///< object surface normal, outward
+  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();   ///< on the object surface
+  Eigen::Vector3d n_O = Eigen::Vector3d::UnitZ();  ///< object surface normal, outward
   int link = -1;
 };
 
@@ -41,8 +41,8 @@ struct WrenchQuality {
 
 /// @param centre_O the object's centre of mass (torque origin); @param radius_m the largest
 /// distance from it to the surface (torque scale).
-WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O, double radius_m,
-                             const WrenchQualityParams& params = {});
+WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
+                             double radius_m, const WrenchQualityParams& params = {});
 
 /// An upper bound of wrench_quality(...).epsilon that needs no hull: the smallest support
 /// function value h(u) = max_i w_i . u found over unit 6D directions u by a local search
@@ -56,8 +56,8 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
 /// WrenchQuality::weakest_direction), or null. It is evaluated, and descended from, only
 /// while no value <= stop_at is found; the search that follows is the one without a hint,
 /// so the result is never above the unhinted one.
-double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
-                           double radius_m, const WrenchQualityParams& params = {},
+double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O, double radius_m,
+                           const WrenchQualityParams& params = {},
                            double stop_at = -std::numeric_limits<double>::infinity(),
                            const Eigen::Matrix<double, 6, 1>* hint = nullptr);
 

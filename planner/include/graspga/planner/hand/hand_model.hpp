@@ -49,8 +49,8 @@ struct Joint {
   JointType type = JointType::kFixed;
   int parent_link = -1, child_link = -1;
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame in the parent link
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();          ///< unit, in the joint frame
-  double lower = 0, upper = 0;                              ///< rad or m
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();         ///< unit, in the joint frame
+  double lower = 0, upper = 0;                             ///< rad or m
 };
 
 /// joint value = ratio * dof + offset.
@@ -87,8 +87,8 @@ class HandModel {
   std::vector<Link> links;    ///< links[0] is the base; parents come before children
   std::vector<Joint> joints;  ///< in the same topological order
   std::vector<Dof> dofs;
-  Eigen::VectorXd eg_origin;  ///< DOF values at zero amplitudes
-  Eigen::MatrixXd eg_vectors; ///< one eigengrasp per row (rows = eigengrasps, cols = DOFs)
+  Eigen::VectorXd eg_origin;           ///< DOF values at zero amplitudes
+  Eigen::MatrixXd eg_vectors;          ///< one eigengrasp per row (rows = eigengrasps, cols = DOFs)
   Eigen::VectorXd eg_lower, eg_upper;  ///< amplitude limits
   std::vector<std::string> eg_names;
   /// The approach frame A in the base frame: origin at `approach.position`, z along the

@@ -13,8 +13,8 @@ namespace graspga {
 /// Per-thread workspace. Frames: O is whatever frame the base pose is given in (the object
 /// frame in the planner).
 struct HandState {
-  Eigen::VectorXd dofs;    ///< DOF values (rad or m), clamped to the DOF limits
-  Eigen::VectorXd joints;  ///< joint values, clamped to the URDF limits
+  Eigen::VectorXd dofs;                      ///< DOF values (rad or m), clamped to the DOF limits
+  Eigen::VectorXd joints;                    ///< joint values, clamped to the URDF limits
   std::vector<Eigen::Isometry3d> X_OL;       ///< pose of each link
   std::vector<Eigen::Vector3d> contact_p_O;  ///< virtual contact positions
   std::vector<Eigen::Vector3d> contact_n_O;  ///< virtual contact outward normals

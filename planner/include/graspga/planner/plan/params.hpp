@@ -33,10 +33,14 @@ enum class RankBy {
 /// Each enum's names, in the order shown in help texts.
 template <class E>
 const std::vector<std::pair<std::string, E>>& enum_names();
-template <> const std::vector<std::pair<std::string, OptimizerKind>>& enum_names<OptimizerKind>();
-template <> const std::vector<std::pair<std::string, ObjectiveKind>>& enum_names<ObjectiveKind>();
-template <> const std::vector<std::pair<std::string, SpaceKind>>& enum_names<SpaceKind>();
-template <> const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>();
+template <>
+const std::vector<std::pair<std::string, OptimizerKind>>& enum_names<OptimizerKind>();
+template <>
+const std::vector<std::pair<std::string, ObjectiveKind>>& enum_names<ObjectiveKind>();
+template <>
+const std::vector<std::pair<std::string, SpaceKind>>& enum_names<SpaceKind>();
+template <>
+const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>();
 
 /// The name of an enum value ("ga", "closure", ...).
 template <class E>
@@ -50,7 +54,8 @@ template <class E>
 std::string enum_choices() {
   std::string s;
   const auto& names = enum_names<E>();
-  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].first;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].first;
   return s;
 }
 /// @throws Error(kUsage) naming `what` (an option) and the choices.
@@ -102,8 +107,8 @@ struct SearchParams {
 
 /// From the search's candidates to FCL-verified pregrasps.
 struct SelectionParams {
-  std::size_t top = 5;     ///< distinct grasps reported
-  double max_q_mm = 100.0; ///< no pregrasp whose Q exceeds this (the hand is not at the object)
+  std::size_t top = 5;      ///< distinct grasps reported
+  double max_q_mm = 100.0;  ///< no pregrasp whose Q exceeds this (the hand is not at the object)
   /// With epsilon ranking: distinct candidates executed and scored (the search keeps as
   /// many in its best list).
   std::size_t candidates = 40;
@@ -175,28 +180,39 @@ struct PlannerParams {
 template <class V>
 void visit(V& v, ProblemParams& p) {
   v.choice("space", p.space, "search space: paper (Table I ranges, mm) or auto (scaled to the object)");
-  v.length("clearance", p.clearance_m, "distance the hand keeps from the object model and the table while searching "
-           "and closing, mm (absorbs the distance grid's error)", 0.0, 0.05);
-  v.value("friction", p.friction, "friction coefficient between hand and object: of the search's potential wrench "
-          "space and of the closed grasp's", 0.0, 10.0);
+  v.length("clearance", p.clearance_m,
+           "distance the hand keeps from the object model and the table while searching "
+           "and closing, mm (absorbs the distance grid's error)",
+           0.0, 0.05);
+  v.value("friction", p.friction,
+          "friction coefficient between hand and object: of the search's potential wrench "
+          "space and of the closed grasp's",
+          0.0, 10.0);
 }
 
 template <class V>
 void visit(V& v, SearchParams& p) {
   v.choice("planner", p.optimizer, "optimiser: ga (the paper's), random, sa (simulated annealing)");
-  v.choice("objective", p.objective.kind, "what the search minimises: q (the paper's Q), opposition (Q + a penalty on "
+  v.choice("objective", p.objective.kind,
+           "what the search minimises: q (the paper's Q), opposition (Q + a penalty on "
            "one-sided contacts) or closure (Q - a reward for near contacts whose potential wrench space holds the "
            "object); docs/planner.md");
-  v.value("closure-weight", p.objective.closure_weight_mm, "objective closure: mm of Q that one unit of potential "
-          "epsilon is worth", 0.0, 1e4);
+  v.value("closure-weight", p.objective.closure_weight_mm,
+          "objective closure: mm of Q that one unit of potential "
+          "epsilon is worth",
+          0.0, 1e4);
   v.value("opposition-weight", p.objective.opposition_weight_mm, "objective opposition: mm of Q per unit of imbalance",
           0.0, 1e4);
-  v.value("evaluations", p.evaluations, "evaluation budget (0 with no --generations: the default, " +
-          std::to_string(SearchParams::kDefaultEvaluations) + ")", std::int64_t{0}, std::int64_t{1} << 40);
+  v.value("evaluations", p.evaluations,
+          "evaluation budget (0 with no --generations: the default, " +
+              std::to_string(SearchParams::kDefaultEvaluations) + ")",
+          std::int64_t{0}, std::int64_t{1} << 40);
   v.value("generations", p.generations, "generation budget (one generation = n + 2 evaluations; 0: not set)",
           std::int64_t{0}, std::int64_t{1} << 40);
-  v.value("time-limit", p.seconds, "stop the search after this many seconds (0: none; makes results "
-          "machine-dependent)", 0.0, 1e7);
+  v.value("time-limit", p.seconds,
+          "stop the search after this many seconds (0: none; makes results "
+          "machine-dependent)",
+          0.0, 1e7);
   v.value("restarts", p.restarts, "independent optimiser runs sharing the budget, their candidates pooled", 1, 64);
   v.value("seed", p.seed, "random seed: the same seed gives the same result for any --threads", std::uint64_t{0},
           ~std::uint64_t{0});
@@ -210,40 +226,47 @@ template <class V>
 void visit(V& v, SelectionParams& p) {
   v.value("top", p.top, "number of distinct grasps to report", std::size_t{1}, std::size_t{100});
   v.value("max-q", p.max_q_mm, "report no pregrasp whose Q exceeds this, mm (the hand is not at the object)", 0.0, 1e6);
-  v.value("candidates", p.candidates, "with --rank-by epsilon: distinct candidates executed and scored",
-          std::size_t{1}, std::size_t{1000});
+  v.value("candidates", p.candidates, "with --rank-by epsilon: distinct candidates executed and scored", std::size_t{1},
+          std::size_t{1000});
 }
 
 template <class V>
 void visit(V& v, ExecutionParams& p) {
-  v.length("standoff", p.standoff_m, "each pregrasp starts this far back along its approach direction and its grasp "
+  v.length("standoff", p.standoff_m,
+           "each pregrasp starts this far back along its approach direction and its grasp "
            "is executed from there (guarded approach, then closing), mm; 0: closed where the search left it (the "
-           "paper)", 0.0, 0.2);
-  v.length("start-clearance", p.start_clearance_m, "the start of an execution keeps this far from the model, mm",
-           0.0, 0.05);
+           "paper)",
+           0.0, 0.2);
+  v.length("start-clearance", p.start_clearance_m, "the start of an execution keeps this far from the model, mm", 0.0,
+           0.05);
   v.length("approach-extra", p.approach_extra_m, "the guarded approach may go this much further than the standoff, mm",
            0.0, 0.2);
 }
 
 template <class V>
 void visit(V& v, RankingParams& p) {
-  v.choice("rank-by", p.by, "order of the reported grasps: q (the paper's pregrasp quality) or epsilon (of the "
+  v.choice("rank-by", p.by,
+           "order of the reported grasps: q (the paper's pregrasp quality) or epsilon (of the "
            "executed grasp, closed on the model)");
   v.value("cone-edges", p.cone_edges, "edges of each contact's linearised friction cone", 3, 64);
 }
 
 template <class V>
 void visit(V& v, RefinementParams& p) {
-  v.value("refine", p.candidates, "with epsilon ranking: refine the best N executed grasps by a hill climb on the "
-          "model (perturbed, executed again, kept when closer to holding); 0: off", std::size_t{0}, std::size_t{1000});
+  v.value("refine", p.candidates,
+          "with epsilon ranking: refine the best N executed grasps by a hill climb on the "
+          "model (perturbed, executed again, kept when closer to holding); 0: off",
+          std::size_t{0}, std::size_t{1000});
   v.value("refine-steps", p.steps, "steps of each refinement hill climb", 0, 10000);
   v.value("refine-sigma", p.sigma, "refinement step: standard deviation as a fraction of each gene's range", 0.0, 1.0);
 }
 
 template <class V>
 void visit(V& v, EscalationParams& p) {
-  v.value("escalate-below", p.below, "with epsilon ranking: when the best grasp does not hold on the model, or holds "
-          "with an epsilon below this, refine more grasps for longer (--escalate, --escalate-steps); 0: off", 0.0, 10.0);
+  v.value("escalate-below", p.below,
+          "with epsilon ranking: when the best grasp does not hold on the model, or holds "
+          "with an epsilon below this, refine more grasps for longer (--escalate, --escalate-steps); 0: off",
+          0.0, 10.0);
   v.value("escalate", p.candidates, "escalation: the best N grasps climb further", std::size_t{0}, std::size_t{1000});
   v.value("escalate-steps", p.steps, "escalation: steps of each climb", 0, 10000);
 }

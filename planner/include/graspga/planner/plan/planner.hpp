@@ -16,8 +16,8 @@
 namespace graspga {
 
 struct PlannedGrasp {
-  Pregrasp pregrasp;  ///< where the search left the hand (its Q is the search's)
-  Standoff start;     ///< where the robot goes first; the grasp is executed from here
+  Pregrasp pregrasp;          ///< where the search left the hand (its Q is the search's)
+  Standoff start;             ///< where the robot goes first; the grasp is executed from here
   double approach_max_m = 0;  ///< the guarded approach's longest travel from `start`
   ClosedGrasp closed;
   WrenchQuality quality;
@@ -29,7 +29,7 @@ struct PlannedGrasp {
   double closure_bound = -1;
   bool wrench_hull = false;
   bool closed_collision_free = false;  ///< FCL, the closed hand against the object and the table
-  int refined_steps = 0;  ///< accepted steps of the refinement and the escalation
+  int refined_steps = 0;               ///< accepted steps of the refinement and the escalation
   bool holds() const { return closed_collision_free && quality.force_closure; }
 };
 

@@ -15,9 +15,9 @@
 namespace graspga {
 
 struct CollisionReport {
-  bool object = false;  ///< some link intersects the object mesh
-  bool table = false;   ///< some link reaches below the table plane
-  bool self = false;    ///< two non-adjacent links intersect
+  bool object = false;             ///< some link intersects the object mesh
+  bool table = false;              ///< some link reaches below the table plane
+  bool self = false;               ///< two non-adjacent links intersect
   std::vector<std::string> links;  ///< links in collision (with the object or table)
   std::vector<std::pair<std::string, std::string>> self_pairs;
   bool any() const { return object || table || self; }

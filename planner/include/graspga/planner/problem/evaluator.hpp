@@ -44,14 +44,14 @@ struct EvalExtras {
 struct EvalWorkspace {
   HandState hand;
   Eigen::VectorXd amplitudes, dofs;
-  std::vector<double> delta_mm;         ///< per-contact terms of the last evaluation
-  std::vector<int> nearest_point;       ///< per-contact nearest object point index
+  std::vector<double> delta_mm;             ///< per-contact terms of the last evaluation
+  std::vector<int> nearest_point;           ///< per-contact nearest object point index
   std::vector<PotentialContact> potential;  ///< the near, facing contacts of the last evaluation
   int potential_count = 0;
 };
 
 struct Evaluation {
-  double q_mm = 0;                 ///< mean over contacts of delta_i (mm), the paper's Q
+  double q_mm = 0;  ///< mean over contacts of delta_i (mm), the paper's Q
   /// How one-sided the near, facing contacts are, in [0, 2]: |sum w f| / sum w (forces along
   /// the contacts' normals) plus the same for their torques about the object's centre divided
   /// by its radius; w_i = max(0, cos_i) exp(-d_i / 10 mm). 0 when they balance (necessary for
@@ -63,9 +63,9 @@ struct Evaluation {
   /// > 0 when closing the hand where it is would likely enclose the object's wrenches. -1 when
   /// not computed or no contact is near.
   double potential_epsilon = -1;
-  bool collides = false;           ///< grid test: a link inside the object or below the table
+  bool collides = false;  ///< grid test: a link inside the object or below the table
   bool table_collision = false;
-  double penetration_mm = 0;       ///< deepest incursion of a link sample into the clearance (mm)
+  double penetration_mm = 0;  ///< deepest incursion of a link sample into the clearance (mm)
   int colliding_links = 0;
 };
 

@@ -11,6 +11,11 @@
 
 namespace graspga {
 
+/// The grids built from the object. Q's nearest points come from a closest-point grid of
+/// `closest_point_cell_m` cells reaching `closest_point_margin_m` beyond the object's box (the
+/// hand's reach); collision from a signed-distance grid of `sdf_cell_m` cells reaching
+/// `sdf_margin_m` beyond the mesh's box (beyond the grid, SignedDistanceGrid::distance adds
+/// the distance to the grid box).
 struct ObjectGeometryParams {
   float closest_point_cell_m = 0.003f;
   float closest_point_margin_m = 0.12f;

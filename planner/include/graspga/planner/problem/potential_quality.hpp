@@ -29,9 +29,9 @@ namespace graspga {
 const std::vector<Eigen::Matrix<double, 6, 1>>& wrench_directions();
 
 struct PotentialContact {
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();  ///< (o_i - c) / R, dimensionless
-  Eigen::Vector3d f = Eigen::Vector3d::UnitZ(); ///< unit push direction (into the object)
-  double w = 1;                                 ///< weight in [0, 1]
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();   ///< (o_i - c) / R, dimensionless
+  Eigen::Vector3d f = Eigen::Vector3d::UnitZ();  ///< unit push direction (into the object)
+  double w = 1;                                  ///< weight in [0, 1]
 };
 
 class PotentialWrenchSpace {

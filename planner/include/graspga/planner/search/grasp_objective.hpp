@@ -36,7 +36,8 @@ struct ObjectiveParams {
 class GraspObjective final : public Objective {
  public:
   /// @param threads evaluation threads (>= 1; the calling thread is one of them).
-  GraspObjective(const Evaluator& evaluator, int threads = 1, ObjectiveParams objective = {}, CollisionPenalty penalty = {});
+  GraspObjective(const Evaluator& evaluator, int threads = 1, ObjectiveParams objective = {},
+                 CollisionPenalty penalty = {});
   ~GraspObjective() override;
 
   const GeneBounds& bounds() const override;

@@ -51,7 +51,9 @@ struct Termination {
   /// generations.
   std::int64_t stall_generations = 0;
   double stall_tolerance = 1e-9;
-  bool any_set() const { return max_evaluations > 0 || max_generations > 0 || max_seconds > 0 || stall_generations > 0; }
+  bool any_set() const {
+    return max_evaluations > 0 || max_generations > 0 || max_seconds > 0 || stall_generations > 0;
+  }
 };
 
 enum class OptimizerStatus { kEvaluations, kGenerations, kTime, kConverged };
@@ -60,12 +62,12 @@ const char* to_string(OptimizerStatus s);
 /// One row per generation.
 struct HistoryRow {
   std::int64_t generation = 0;
-  std::int64_t evaluations = 0;      ///< evaluations so far
-  double generation_best = 0;        ///< best fitness among this generation's new candidates
-  double best_so_far = 0;            ///< best fitness found up to this generation
-  double online = 0;                 ///< the paper's on-line performance: mean of generation_best so far
-  double offline = 0;                ///< off-line performance: mean of best_so_far so far
-  double generation_mean = 0;        ///< mean fitness of this generation's new candidates
+  std::int64_t evaluations = 0;  ///< evaluations so far
+  double generation_best = 0;    ///< best fitness among this generation's new candidates
+  double best_so_far = 0;        ///< best fitness found up to this generation
+  double online = 0;             ///< the paper's on-line performance: mean of generation_best so far
+  double offline = 0;            ///< off-line performance: mean of best_so_far so far
+  double generation_mean = 0;    ///< mean fitness of this generation's new candidates
 };
 
 /// The best distinct collision-free candidates (at most `capacity`, best first). A candidate
@@ -109,12 +111,12 @@ class Optimizer {
 
 /// The paper's GA (section III, Algorithm 1, Table II).
 struct GaParams {
-  int population = 100;     ///< n: the population holds n + 2 (two elitists); n must be even
+  int population = 100;  ///< n: the population holds n + 2 (two elitists); n must be even
   double p_crossover = 0.8;
   double p_mutation = 0.1;
-  int tournament_size = 2;  ///< Ts, tournament selection without replacement
+  int tournament_size = 2;                                      ///< Ts, tournament selection without replacement
   double recombination_low = -0.25, recombination_high = 1.25;  ///< a_i, b_i ~ U[low, high]
-  double mutation_sigma_fraction = 0.2;  ///< sigma_i = range_i / 5
+  double mutation_sigma_fraction = 0.2;                         ///< sigma_i = range_i / 5
   std::size_t best_list_size = 20;
   double best_list_min_distance = 0.2;
 };
@@ -125,8 +127,12 @@ std::unique_ptr<Optimizer> make_random_planner(int batch = 102, std::size_t best
 
 /// Simulated annealing with the simulator's schedule (reference facts, section 5).
 struct SaParams {
+  /// The temperature of step k (counted from k0): T = t0 exp(-c (k0 + k)^(1/d)), Ingber's
+  /// fast-annealing schedule with the simulator's constants (dimensionless).
   double t0 = 1e6, c = 7, d = 8;
   std::int64_t k0 = 30000;
+  /// A worse state is accepted with probability exp(-(its fitness - the current's) x
+  /// acceptance_scale / T), fitness in mm.
   double acceptance_scale = 1e-6;
   /// Largest move per gene; empty = the simulator's: 150 mm for positions, pi/5 theta,
   /// pi/2 phi and alpha, a quarter of the range for amplitudes (and range/4 for others).
