@@ -3,8 +3,10 @@
 
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
+#include "graspga/core/mesh.hpp"
 #include "graspga/perception/io.hpp"
 #include "test_support.hpp"
 
@@ -28,6 +30,16 @@ const std::string& scene_dir() {
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
+}
+
+/// An image of the expected size that is not blank.
+void expect_picture(const std::string& path, int width, int height) {
+  const RgbImage img = load_rgb_image(path);
+  EXPECT_EQ(img.width, width) << path;
+  EXPECT_EQ(img.height, height) << path;
+  std::set<int> colours;
+  for (const auto& p : img.pixels) colours.insert(p[0] << 16 | p[1] << 8 | p[2]);
+  EXPECT_GT(colours.size(), 10u) << path << " is blank";
 }
 
 TEST(Cli, HelpDescribesEveryOption) {
@@ -60,8 +72,16 @@ TEST(Cli, SegmentsADepthImageAndWritesEveryOutput) {
   for (const auto& o : j["objects"]) {
     targets += o["target"].get<bool>();
     EXPECT_EQ(o["bbox_min_m"].size(), 3u);
-    for (const char* f : {"cloud", "completed_cloud", "mesh_ply", "mesh_obj"})
-      EXPECT_TRUE(std::filesystem::exists(out + "/" + o["files"][f].get<std::string>())) << f;
+    // The object's files hold what segments.json says they hold.
+    const std::string dir = out + "/";
+    EXPECT_EQ(load_cloud(dir + o["files"]["cloud"].get<std::string>()).size(),
+              o["model"]["observed_points"].get<std::size_t>());
+    EXPECT_EQ(load_cloud(dir + o["files"]["completed_cloud"].get<std::string>()).size(),
+              o["model"]["observed_points"].get<std::size_t>() + o["model"]["inferred_points"].get<std::size_t>());
+    EXPECT_EQ(load_obj(dir + o["files"]["mesh_obj"].get<std::string>()).triangles.size(),
+              o["model"]["mesh_triangles"].get<std::size_t>());
+    EXPECT_EQ(load_cloud(dir + o["files"]["mesh_ply"].get<std::string>()).size(),
+              o["model"]["mesh_vertices"].get<std::size_t>());
   }
   EXPECT_EQ(targets, 1);
   // labels.png aligned with the input: 640 x 480, labels 0..3
@@ -117,7 +137,7 @@ TEST(Cli, BadInputsGiveDistinctCodesAndOneLine) {
   EXPECT_NE(r.out.find("intrinsics"), std::string::npos) << r.out;
   // With camera_info.yaml and rgb.png beside it (the samples' layout), none need be given.
   EXPECT_EQ(run("segment " + s + "/depth.png -q --out " + d + "/auto").code, 0);
-  EXPECT_TRUE(std::filesystem::exists(d + "/auto/overlay.png"));
+  expect_picture(d + "/auto/overlay.png", 640, 480);
   EXPECT_EQ(run("segment " + s + "/rgb.png --intrinsics " + s + "/camera_info.yaml --out " + d + "/o").code, 3);
   std::ofstream(d + "/small.yaml") << "image_width: 320\nimage_height: 240\ncamera_matrix: {rows: 3, cols: 3, data: "
                                       "[262, 0, 160, 0, 262, 120, 0, 0, 1]}\n";
@@ -152,7 +172,7 @@ TEST(Cli, RealRecordingsFromTheSharedData) {
   const CliRun r = run("segment " + path + " --rgb " + rgb +
                        " --fx 525 --fy 525 --cx 319.5 --cy 239.5 --max-extent 0.8 --out " + out);
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(std::filesystem::exists(out + "/overlay.png"));
+  expect_picture(out + "/overlay.png", 640, 480);
 }
 
 }  // namespace

@@ -112,37 +112,6 @@ TEST(Plan, OverlayLandsTheHandOnTheObject) {
   EXPECT_GT(orange, 100);
 }
 
-TEST(Plan, DepthImageAndItsPcdGiveTheSameObjectAndComparableGrasps) {
-  const std::string dir = test::temp_dir("plan_pcd");
-  const auto g = test::generate({"bottle"}, {}, 4);
-  scenegen::write_scene(dir + "/scene", g.spec, g.render, true);
-  ASSERT_EQ(graspga("plan " + dir + "/scene/depth.png -q --out " + dir + "/a").code, 0);
-  ASSERT_EQ(graspga("plan " + dir + "/scene/cloud.pcd -q --out " + dir + "/b").code, 0);
-  const auto a = load(dir + "/a/grasps.json"), b = load(dir + "/b/grasps.json");
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(a["object"]["X_CO"]["position_m"][k].get<double>(), b["object"]["X_CO"]["position_m"][k].get<double>(),
-                0.003);
-  // The ranking is by the executed grasp, so the two top grasps need not be the same family:
-  // both must hold on the model, and the searches' best fitness (convergence.csv) must agree.
-  for (const auto* r : {&a, &b}) EXPECT_TRUE((*r)["pregrasps"][0]["closed_grasp"]["force_closure"].get<bool>());
-  auto best_fitness = [](const std::string& csv_path) {
-    std::ifstream csv(csv_path);
-    std::string line;
-    std::getline(csv, line);  // generation,evaluations,generation_best,best_so_far,...
-    double best = 1e18;
-    while (std::getline(csv, line)) {
-      std::stringstream row(line);
-      std::string cell;
-      for (int k = 0; k < 4 && std::getline(row, cell, ','); ++k)
-        if (k == 3) best = std::min(best, std::stod(cell));
-    }
-    return best;
-  };
-  const double fa = best_fitness(dir + "/a/convergence.csv"), fb = best_fitness(dir + "/b/convergence.csv");
-  EXPECT_LT(fa, 100.0);
-  EXPECT_NEAR(fa, fb, 10.0);
-}
-
 TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
   const std::string dir = test::temp_dir("plan_cfg");
   std::ofstream(dir + "/cfg.yaml") << "hand: human\nevaluations: 20000\nplanner: sa\ntop: 2\n";
@@ -217,26 +186,6 @@ TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   for (const auto& e : std::filesystem::directory_iterator(out + "/pictures"))
     pictures += e.path().extension() == ".png";
   EXPECT_EQ(pictures, 4);
-  // Planned on the truth itself (--oracle), a glass holds with the default planner.
-  const std::string oracle = test::temp_dir("evaluate_oracle");
-  const Result ro = graspga(
-      "evaluate --objects glass --poses 1 --views 1 --configs closure:epsilon --oracle --all-candidates "
-      "-q --out " +
-      oracle);
-  ASSERT_EQ(ro.code, 0) << ro.out;
-  EXPECT_NE(ro.out.find("| 1/1 |"), std::string::npos) << ro.out;
-  // --all-candidates: every ranked candidate judged on the truth; the first is the top grasp.
-  std::ifstream cand(oracle + "/candidates.csv");
-  std::string header, first;
-  std::getline(cand, header);
-  std::getline(cand, first);
-  int candidates = 1;
-  for (std::string line; std::getline(cand, line);) ++candidates;
-  EXPECT_NE(header.find("gt_force_closure"), std::string::npos);
-  EXPECT_EQ(first.rfind("barrett,closure:epsilon,glass,0,0,0,", 0), 0u) << first;
-  EXPECT_GT(candidates, 5);
-  EXPECT_NE(ro.out.find("scenes where some candidate holds"), std::string::npos) << ro.out;
-  EXPECT_NE(ro.out.find("| 1 of 1 | 1 |"), std::string::npos) << ro.out;
   EXPECT_EQ(graspga("evaluate --configs q:beauty --out " + out).code, 2);
   EXPECT_EQ(graspga("evaluate --configs sideways --out " + out).code, 2);
 }

@@ -219,6 +219,55 @@ TEST(Benchmark, TheDefaultPlannerHoldsFarMoreOftenThanThePapers) {
   EXPECT_GE(holds.at("closure:epsilon"), holds.at("paper") + 4);
 }
 
+TEST(Benchmark, OnTheTruthTheGlassHoldsAndEveryCandidateIsJudged) {
+  // Planned on the truth itself (oracle), a glass holds with the default planner; with
+  // all_candidates every ranked candidate is judged on the truth, the first being the top.
+  BenchmarkParams bp;
+  bp.objects = {"glass"};
+  bp.poses = bp.views = 1;
+  bp.oracle = bp.all_candidates = true;
+  PlannerParams common;
+  common.selection.top = 1;
+  common.search.threads = 2;
+  std::vector<BenchmarkRow> rows;
+  std::vector<CandidateRow> candidates;
+  const BenchmarkSummary sum = run_benchmark(
+      bp, {parse_benchmark_config("closure:epsilon", common)}, [&](const BenchmarkRow& r) { rows.push_back(r); },
+      [&](const CandidateRow& c) { candidates.push_back(c); });
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_TRUE(rows[0].holds());
+  ASSERT_GT(candidates.size(), 5u);
+  EXPECT_EQ(candidates[0].rank, 0u);
+  EXPECT_EQ(candidates[0].q_mm, rows[0].q_mm);
+  EXPECT_EQ(candidates[0].gt_force_closure, rows[0].gt_force_closure);
+  const auto& ct = sum.candidates.at({"barrett", "closure:epsilon"});
+  EXPECT_EQ(ct.scenes_reachable, 1);
+  EXPECT_GE(ct.model_holds, ct.model_and_truth_hold);
+  const std::string md = sum.markdown();
+  EXPECT_NE(md.find("| barrett | closure:epsilon | 1/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("scenes where some candidate holds"), std::string::npos) << md;
+}
+
+TEST(Plan, DepthImageAndItsPcdGiveTheSameObjectAndComparableGrasps) {
+  const std::string dir = test::temp_dir("plan_pcd");
+  const auto g = test::generate({"bottle"}, {}, 4);
+  scenegen::write_scene(dir + "/scene", g.spec, g.render, true);
+  const Perceived3 a = perceive_file(dir + "/scene/depth.png"), b = perceive_file(dir + "/scene/cloud.pcd");
+  EXPECT_LT((a.model.X_CO.translation() - b.model.X_CO.translation()).norm(), 0.003f);
+  PlannerParams params;
+  params.search.threads = 2;
+  const GraspProblem pa(hand("barrett"), a.model, params.problem), pb(hand("barrett"), b.model, params.problem);
+  const PlanResult ra = plan(pa, params), rb = plan(pb, params);
+  // The ranking is by the executed grasp, so the two top grasps need not be the same family:
+  // both must hold on the model, and the searches' best fitness must agree.
+  ASSERT_FALSE(ra.grasps.empty());
+  ASSERT_FALSE(rb.grasps.empty());
+  EXPECT_TRUE(holds(ra.grasps[0]));
+  EXPECT_TRUE(holds(rb.grasps[0]));
+  EXPECT_LT(ra.search.best.fitness, 100.0);
+  EXPECT_NEAR(ra.search.best.fitness, rb.search.best.fitness, 10.0);
+}
+
 TEST(Benchmark, ConfigurationsByName) {
   const PlannerParams common;
   const BenchmarkConfig paper = parse_benchmark_config("paper", common);

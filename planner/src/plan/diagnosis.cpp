@@ -10,21 +10,6 @@
 
 namespace graspga {
 
-double open_aperture_m(const HandModel& hand) {
-  Eigen::VectorXd dofs = hand.eg_origin;
-  for (int i = 0; i < hand.dof_count(); ++i) {
-    const Dof& d = hand.dofs[static_cast<std::size_t>(i)];
-    if (d.close > 0) dofs[i] = d.lower;
-    if (d.close < 0) dofs[i] = d.upper;
-  }
-  HandState s = make_state(hand);
-  forward_kinematics(hand, Eigen::Isometry3d::Identity(), dofs, s);
-  double a = 0;
-  for (const auto& p : s.contact_p_O)
-    for (const auto& q : s.contact_p_O) a = std::max(a, (p - q).norm());
-  return a;
-}
-
 namespace {
 
 std::string mm(double m) { return std::to_string(static_cast<int>(1000 * m)); }

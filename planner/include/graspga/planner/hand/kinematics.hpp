@@ -63,4 +63,8 @@ KinematicSubtree kinematic_subtree(const HandModel& hand, const std::vector<int>
 void forward_kinematics_subtree(const HandModel& hand, const KinematicSubtree& subtree, const Eigen::VectorXd& joints,
                                 HandState& state);
 
+/// Largest distance between two virtual contacts with the hand open (closing DOFs at their
+/// opening limit): how wide an object the hand can take, metres.
+double open_aperture_m(const HandModel& hand);
+
 }  // namespace graspga

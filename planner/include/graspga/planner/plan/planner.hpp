@@ -62,8 +62,4 @@ struct PlanResult {
 /// is not the problem's.
 PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const ProgressCallback& progress = {});
 
-/// Largest distance between two virtual contacts with the hand open (closing DOFs at their
-/// opening limit): how wide an object the hand can take, metres.
-double open_aperture_m(const HandModel& hand);
-
 }  // namespace graspga
