@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "graspga/planner/plan/params.hpp"
 
@@ -31,7 +32,13 @@ class CliBinder {
   template <class T>
   void value(const char* name, T& x, const std::string& help, T lo, T hi) {
     if (skip_.count(name)) return;
-    cmd_.add_option(std::string("--") + name, x, help)->capture_default_str()->check(CLI::Range(lo, hi));
+    CLI::Option* opt = cmd_.add_option(std::string("--") + name, x, help)->capture_default_str();
+    // CLI11 reads "-1" into an unsigned field as its largest value: refuse the sign first.
+    if constexpr (std::is_unsigned_v<T>)
+      opt->check(CLI::Validator(
+          [](std::string& s) { return s.find('-') == std::string::npos ? std::string() : "must not be negative"; },
+          "UNSIGNED"));
+    opt->check(CLI::Range(lo, hi));
   }
   void length(const char* name, double& x_m, const std::string& help, double lo_m, double hi_m) {
     if (skip_.count(name)) return;

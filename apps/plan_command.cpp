@@ -328,13 +328,14 @@ int run_plan(PlanOptions& o) {
   o.params.validate();
   PerceptionOptions po = o.perception;
   po.finalize();
+  HandModel hand = load_hand(find_hand(o.hand));  // a bad hand fails before any work
   const auto t0 = Clock::now();
   const Perceived perceived = perceive(po.input, po.seg, po.selector());
   const auto t2 = Clock::now();
   const ObjectModel model = build_object_model(perceived.scene.objects[static_cast<std::size_t>(perceived.target)],
                                                perceived.scene.plane, po.recon);
   const auto t3 = Clock::now();
-  const GraspProblem problem(load_hand(find_hand(o.hand)), model, o.params.problem);
+  const GraspProblem problem(std::move(hand), model, o.params.problem);
   const auto t4 = Clock::now();
   ProgressBar bar(!o.quiet, o.params.search.termination().max_evaluations
                                 ? o.params.search.termination().max_evaluations

@@ -1,6 +1,7 @@
 add_library(graspga_perception
   src/io_common.cpp
   src/io_pcl.cpp
+  src/pcd_header.cpp
   src/io_image.cpp
   src/camera.cpp
   src/preprocess.cpp

@@ -13,6 +13,7 @@
 
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
+#include "graspga/perception/pcd_header.hpp"
 
 namespace graspga {
 namespace {
@@ -182,9 +183,13 @@ Cloud load_cloud(const std::string& path) {
   pcl::PCLPointCloud2 blob;
   QuietPcl quiet;
   if (kind == InputKind::kPcd) {
-    const std::string head = read_head(path, 1 << 16);
-    if (head.find("FIELDS") == std::string::npos || head.find("DATA") == std::string::npos)
-      throw Error(ErrorKind::kBadInput, path + ": not a PCD file (expected a header with FIELDS and DATA lines)");
+    // PCL's reader crashes on some malformed headers and allocates what a header declares
+    // before it looks at the file's size: the header is checked here first.
+    const PcdHeader header = check_pcd_header(path);
+    if (header.points == 0) {
+      Cloud empty;  // reported downstream as an empty cloud
+      return empty;
+    }
     pcl::PCDReader reader;
     int rc = -1;
     try {

@@ -164,6 +164,15 @@ TEST(Plan, NoPregraspSaysWhyWithItsOwnExitCode) {
   EXPECT_GT(j["diagnosis"].size(), 0u);
   EXPECT_EQ(graspga("plan " + sample() + " --hand octopus --out " + out).code, 2);
   EXPECT_EQ(graspga("plan " + sample() + " --rank-by beauty --out " + out).code, 2);
+  // Values out of their range, NaN, or negative where a count is asked: usage errors that
+  // name the option, before any work (they used to be accepted, wrapped or internal errors).
+  for (const char* bad :
+       {"--friction nan", "--seed -1", "--population 100000000", "--evaluations -5", "--clearance inf"}) {
+    const Result b = graspga("plan " + sample() + " " + bad + " -q --out " + out);
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.out;
+    const std::string name = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(b.out.find(name), std::string::npos) << bad << ": " << b.out;
+  }
 }
 
 TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {

@@ -122,6 +122,83 @@ TEST(Io, BadInputsGiveTheDocumentedCode) {
   EXPECT_NE(msg.find("directory"), std::string::npos) << msg;
 }
 
+TEST(Io, MalformedPcdHeadersAreRefusedBeforePclSeesThem) {
+  const std::string dir = test::temp_dir("io_pcd_header");
+  struct Case {
+    const char* name;
+    std::string bytes;
+    const char* needle;
+  };
+  const std::string good =
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n";
+  const std::uint32_t zero_sizes[2] = {0, 0}, bad_sizes[2] = {16, 999};
+  const std::vector<Case> cases = {
+      // PCL's reader segfaulted on this one (a header that merely contains FIELDS and DATA).
+      {"words", " .Pg\nS7\nFIELDSS rDATA biYnF r", "unknown header line"},
+      {"no_data", "# a comment, then nothing", "no DATA line"},
+      {"keyword", " .Pg\nS7\nFIELDS x\nDATA ascii\n", "unknown header line"},
+      // 1.3 KB declaring 100,000,000 values per point: PCL allocated 3.9 GB before failing.
+      {"count",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 100000000\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n" +
+           std::string(1300, '\0'),
+       "COUNT of field 'z'"},
+      {"count_truncated",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 60000\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\n"
+       "DATA binary\n" +
+           std::string(1300, '\0'),
+       "truncated"},
+      // PCL segfaulted on binary_compressed with both sizes 0.
+      {"compressed_zero", good + "DATA binary_compressed\n" + std::string(reinterpret_cast<const char*>(zero_sizes), 8),
+       "compressed data of 0 bytes"},
+      {"compressed_sizes",
+       good + "DATA binary_compressed\n" + std::string(reinterpret_cast<const char*>(bad_sizes), 8) +
+           std::string(16, '\1'),
+       "unpacks to 999 bytes"},
+      {"size3", "FIELDS x y z\nSIZE 4 3 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "SIZE of field 'y'"},
+      {"float2", "FIELDS x y z\nSIZE 4 2 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "a float of 2 bytes"},
+      {"type", "FIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "TYPE of field 'y'"},
+      {"lengths", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "SIZE has 2 entries"},
+      {"grid", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n1 2 3\n",
+       "is not POINTS"},
+      {"width", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -3\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "WIDTH expects one whole number"},
+      {"binary_truncated", good + "DATA binary\n" + std::string(20, '\0'), "truncated"},
+      {"ascii_truncated",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000\nHEIGHT 1\nPOINTS 1000000\nDATA ascii\n1 2 3\n",
+       "truncated"},
+      {"viewpoint",
+       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 nan 0 0 0\nPOINTS 1\n"
+       "DATA ascii\n1 2 3\n",
+       "VIEWPOINT value 'nan'"},
+      {"data", good + "DATA zipped\n", "DATA expects ascii"},
+      {"no_points", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n", "no POINTS line"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = dir + "/" + c.name + ".pcd";
+    write_text(path, c.bytes);
+    std::string msg;
+    EXPECT_EQ(code_of([&] { load_cloud(path); }, &msg), ErrorKind::kBadInput) << c.name;
+    EXPECT_NE(msg.find(c.needle), std::string::npos) << c.name << ": " << msg;
+    EXPECT_NE(msg.find(path), std::string::npos) << c.name << ": " << msg;
+  }
+  // A valid header with no points is an empty cloud, not PCL's crash.
+  write_text(dir + "/empty.pcd",
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA binary_compressed\n" +
+                 std::string(reinterpret_cast<const char*>(zero_sizes), 8));
+  EXPECT_TRUE(load_cloud(dir + "/empty.pcd").empty());
+  // And the good header with its data still loads.
+  const float xyz[6] = {1, 2, 3, 4, 5, 6};
+  write_text(dir + "/good.pcd", good + "DATA binary\n" + std::string(reinterpret_cast<const char*>(xyz), sizeof xyz));
+  const Cloud g = load_cloud(dir + "/good.pcd");
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g.points[1].z(), 6.0f);
+}
+
 TEST(Io, ColourImageAsDepthIsRefused) {
   const std::string dir = test::temp_dir("io_depth");
   RgbImage rgb;

@@ -66,6 +66,13 @@ void expect_load_error(const std::string& path, const std::string& needle) {
   }
 }
 
+TEST(Hands, AJointCycleIsRefusedNotFollowedForever) {
+  // The base link made the child of a finger joint: the joints no longer form a tree. The
+  // loader used to follow such a cycle for ever, growing about 45 MB/s.
+  expect_load_error(broken_copy("cycle", "barrett.urdf", "<child link=\"f2_distal\"/>", "<child link=\"palm\"/>"),
+                    "barrett.urdf");
+}
+
 TEST(Hands, MalformedHandFilesNameTheProblem) {
   expect_load_error(broken_copy("joint", "barrett.yaml", "{joint: f1_spread,", "{joint: f1_sprad,"), "f1_sprad");
   expect_load_error(broken_copy("contact", "barrett.yaml", "{link: f3_distal,", "{link: f3_tip,"), "f3_tip");

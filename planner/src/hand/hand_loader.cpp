@@ -131,6 +131,9 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
     for (const auto& j : order[k]->child_joints) {
       auto child = model->getLink(j->child_link_name);
       if (!child) fail(urdf_file, "joint '" + j->name + "' names a missing child link '" + j->child_link_name + "'");
+      if (index.count(child->name))  // a link reached twice: the joints do not form a tree
+        fail(urdf_file, "joint '" + j->name + "' leads back to link '" + child->name +
+                            "': the joints form a cycle, not a tree from the base link");
       index[child->name] = static_cast<int>(order.size());
       order.push_back(child);
     }

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// The header of a PCD file (format v0.7, PCL's), parsed and checked by the project before
+/// PCL's reader sees the file: PCL's reader crashes on some malformed headers and allocates
+/// what the header declares before it looks at the file's size.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace graspga {
+
+struct PcdField {
+  std::string name;
+  int size = 4;     ///< bytes per value: 1, 2, 4 or 8
+  char type = 'F';  ///< I (signed), U (unsigned) or F (float: size 4 or 8)
+  int count = 1;    ///< values per point
+};
+
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  std::uint64_t width = 0, height = 0, points = 0;
+  std::string data;                ///< ascii, binary or binary_compressed
+  std::uint64_t header_bytes = 0;  ///< where the data starts
+  std::uint64_t point_step = 0;    ///< bytes per point
+  std::uint64_t file_bytes = 0;
+  /// binary_compressed: the two sizes that follow the header.
+  std::uint64_t compressed_bytes = 0, uncompressed_bytes = 0;
+};
+
+/// Reads and checks `path`'s header: every line known and in order, FIELDS/SIZE/TYPE/COUNT of
+/// one length with valid sizes and types, WIDTH x HEIGHT = POINTS, and the data the header
+/// implies against the file's size (binary: points x point_step bytes; binary_compressed: its
+/// two sizes against the file and each other; ascii: at least two bytes per value).
+/// @throws Error(kBadInput) naming the file, the line or field, what was expected and found.
+PcdHeader check_pcd_header(const std::string& path);
+
+}  // namespace graspga
