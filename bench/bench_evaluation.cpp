@@ -144,10 +144,9 @@ void execute_grasp(benchmark::State& state) {
   static const std::vector<Standoff> starts = [&p] {
     std::vector<Standoff> out;
     Eigen::VectorXd dofs;
-    const auto amplitudes = static_cast<Eigen::Index>(p.hand.eigengrasp_count());
     for (std::size_t k = 0; k < p.genes.size() && out.size() < 256; ++k) {
       const double* g = p.genes[k].data();
-      eigengrasps_to_dofs(p.hand, Eigen::Map<const Eigen::VectorXd>(g + 6, amplitudes), dofs);
+      eigengrasps_to_dofs(p.hand, p.space.amplitudes(g), dofs);
       const Standoff s = make_standoff(*p.ev, p.space.base_pose(p.hand, g), dofs, 0.02, 0.003);
       if (s.clear) out.push_back(s);
     }
@@ -194,8 +193,7 @@ void parts(benchmark::State& state) {
   const bool collision = state.range(0) == 1;
   for (auto _ : state) {
     const auto& g = p.genes[k++ & 4095];
-    Eigen::Map<const Eigen::VectorXd> a(g.data() + 6, 2);
-    eigengrasps_to_dofs(p.hand, a, ws.dofs);
+    eigengrasps_to_dofs(p.hand, p.space.amplitudes(g.data()), ws.dofs);
     const double q = p.ev->quality(p.space.base_pose(p.hand, g.data()), ws.dofs, ws);
     benchmark::DoNotOptimize(q);
     if (collision) benchmark::DoNotOptimize(p.ev->collision(ws));
