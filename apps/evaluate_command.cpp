@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "param_binding.hpp"
 
@@ -63,7 +64,10 @@ int run_evaluate(EvaluateOptions& o) {
   for (const auto& c : o.configs) configs.push_back(parse_benchmark_config(c, o.params));
   std::error_code ec;
   fs::create_directories(o.out, ec);
-  std::ofstream csv(o.out + "/results.csv");
+  // Each table is written to a temporary file beside it and renamed into place when the
+  // run has finished: an interrupted run leaves the previous tables whole.
+  AtomicFile results(o.out + "/results.csv"), candidates(o.out + "/candidates.csv");
+  std::ofstream csv(results.temp_path());
   if (!csv) throw Error(ErrorKind::kOutput, o.out + "/results.csv: cannot write");
   csv << csv_header(static_cast<const BenchmarkRow*>(nullptr));
   if (o.pictures) {
@@ -72,7 +76,7 @@ int run_evaluate(EvaluateOptions& o) {
   }
   std::ofstream cand_csv;
   if (b.all_candidates) {
-    cand_csv.open(o.out + "/candidates.csv");
+    cand_csv.open(candidates.temp_path());
     if (!cand_csv) throw Error(ErrorKind::kOutput, o.out + "/candidates.csv: cannot write");
     cand_csv << csv_header(static_cast<const CandidateRow*>(nullptr));
   }
@@ -86,11 +90,13 @@ int run_evaluate(EvaluateOptions& o) {
                     << std::setprecision(3) << r.gt_epsilon << ", " << std::setprecision(0) << r.plan_ms << " ms)\n";
       },
       [&](const CandidateRow& c) { cand_csv << csv_line(c); });
+  csv.close();
+  cand_csv.close();
   if (!csv || (b.all_candidates && !cand_csv)) throw Error(ErrorKind::kOutput, o.out + ": cannot write the results");
+  results.commit();
+  if (b.all_candidates) candidates.commit();
   const std::string md = summary.markdown();
-  std::ofstream summary_file(o.out + "/summary.md");
-  summary_file << md;
-  if (!summary_file) throw Error(ErrorKind::kOutput, o.out + "/summary.md: cannot write");
+  write_file_atomically(o.out + "/summary.md", md);
   std::cout << md;
   return 0;
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/plot.hpp"
@@ -207,12 +208,6 @@ json grasps_json(const PlanRun& run) {
   return j;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw Error(ErrorKind::kOutput, path + ": cannot write");
-}
-
 std::string convergence_csv(const OptimizerResult& result) {
   std::ostringstream s;
   s << "generation,evaluations,generation_best,best_so_far,online,offline,generation_mean\n";
@@ -354,7 +349,7 @@ int run_plan(PlanOptions& o) {
   };
   const PlanRun run{po, o.params, perceived, model, problem, result};
   json j = grasps_json(run);
-  write_text(out_path("convergence.csv"), convergence_csv(result.search));
+  write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));
   save_convergence_plot(out_path("convergence.png"), result.search, problem.hand().name);
   save_scene_ply(out_path("scene.ply"), run);
   if (perceived.input.cloud.organized() && perceived.input.intrinsics && !result.grasps.empty())
@@ -364,7 +359,7 @@ int run_plan(PlanOptions& o) {
                      {"reconstruction", ms(t2, t3)}, {"problem_setup", ms(t3, t4)},
                      {"search", result.search_ms},   {"verify_close_score", result.finish_ms},
                      {"write", ms(t6, t7)},          {"total", ms(t0, t7)}};
-  write_text(out_path("grasps.json"), j.dump(2) + '\n');
+  write_file_atomically(out_path("grasps.json"), j.dump(2) + '\n');
   if (result.status == PlanStatus::kNoPregrasp) {
     std::string msg =
         "no collision-free pregrasp found (" + std::to_string(result.search.evaluations) + " evaluations)";

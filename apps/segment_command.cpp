@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/core/mesh.hpp"
 #include "graspga/perception/io.hpp"
@@ -261,12 +262,7 @@ int run_segment(SegmentOptions& opt) {
                      {"plane", scene.times.plane_ms},     {"clusters", scene.times.cluster_ms},
                      {"normals", scene.times.normals_ms}, {"labels", scene.times.labels_ms},
                      {"reconstruction", ms(t2, t3)},      {"write", ms(t3, t4)}};
-  {
-    const std::string p = out_path("segments.json");
-    std::ofstream f(p);
-    f << j.dump(2) << '\n';
-    if (!f) throw Error(ErrorKind::kOutput, p + ": cannot write");
-  }
+  { write_file_atomically(out_path("segments.json"), j.dump(2) + '\n'); }
   if (!opt.quiet) {
     const auto& o = scene.objects[static_cast<std::size_t>(target)];
     std::cout << "table: " << scene.plane.inlier_count << " inlier points; " << scene.objects.size()

@@ -9,7 +9,7 @@ function(graspga_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-graspga_test(test_core core/test_random.cpp)
+graspga_test(test_core core/test_random.cpp core/test_atomic_file.cpp)
 graspga_test(test_perception perception/test_io.cpp perception/test_camera.cpp perception/test_segmentation.cpp)
 graspga_test(test_reconstruction reconstruction/test_mesh.cpp reconstruction/test_object_model.cpp evaluation/test_scenegen.cpp)
 graspga_test(test_cli apps/test_cli.cpp apps/test_plan.cpp)

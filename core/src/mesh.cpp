@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 
 namespace graspga {
@@ -94,17 +95,21 @@ TriangleMesh make_box(float sx, float sy, float sz) {
 }
 
 void save_obj(const std::string& path, const TriangleMesh& m) {
-  std::ofstream out(path);
+  AtomicFile file(path);
+  std::ofstream out(file.temp_path());
   if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write OBJ file");
   out << "# graspga mesh, metres\n";
   out.precision(7);
   for (const auto& v : m.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
   for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  out.close();
   if (!out) throw Error(ErrorKind::kOutput, path + ": write failed");
+  file.commit();
 }
 
 void save_ply(const std::string& path, const TriangleMesh& m) {
-  std::ofstream out(path, std::ios::binary);
+  AtomicFile file(path);
+  std::ofstream out(file.temp_path(), std::ios::binary);
   if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write PLY file");
   const bool colours = m.vertex_colors.size() == m.vertices.size() && !m.vertices.empty();
   out << "ply\nformat binary_little_endian 1.0\ncomment graspga mesh, metres\nelement vertex " << m.vertices.size()
@@ -120,7 +125,9 @@ void save_ply(const std::string& path, const TriangleMesh& m) {
     out.write(reinterpret_cast<const char*>(&three), 1);
     out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(int));
   }
+  out.close();
   if (!out) throw Error(ErrorKind::kOutput, path + ": write failed");
+  file.commit();
 }
 
 TriangleMesh load_obj(const std::string& path) {

@@ -1,5 +1,7 @@
 #include "graspga/evaluation/scenegen.hpp"
 
+#include "graspga/core/atomic_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -320,7 +322,7 @@ void write_scene(const std::string& dir, const SceneSpec& spec, const Rendering&
     save_obj(dir + "/" + file, m);
     j["objects"].push_back({{"name", o.name}, {"label", 2 + k}, {"mesh_C", file}, {"X_WO", mat(o.X_WO)}});
   }
-  std::ofstream(dir + "/scene.json") << j.dump(2) << '\n';
+  write_file_atomically(dir + "/scene.json", j.dump(2) + '\n');
 }
 
 CameraIntrinsics centred_intrinsics(int width, int height, double f) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "graspga/perception/camera.hpp"
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 
@@ -106,7 +107,7 @@ CameraIntrinsics load_intrinsics(const std::string& path) {
 }
 
 void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, const std::string& camera_name) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out.precision(10);
   out << "# ROS camera_info (rectified pinhole, no distortion)\n"
       << "image_width: " << K.width << "\nimage_height: " << K.height << "\ncamera_name: " << camera_name
@@ -115,7 +116,7 @@ void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, c
       << "  data: [0, 0, 0, 0, 0]\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
       << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << K.fx << ", 0, " << K.cx << ", 0, 0, " << K.fy << ", "
       << K.cy << ", 0, 0, 0, 1, 0]\n";
-  if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write camera_info YAML");
+  write_file_atomically(path, out.str());
 }
 
 Cloud depth_to_cloud(const DepthImage& depth, const CameraIntrinsics& K, const RgbImage* rgb) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 
@@ -43,13 +44,15 @@ cv::Mat read_image(const std::string& path, int flags, const std::string& what) 
 }
 
 void write_image(const std::string& path, const cv::Mat& m) {
+  AtomicFile file(path);
   bool ok = false;
   try {
-    ok = cv::imwrite(path, m);
+    ok = cv::imwrite(file.temp_path(), m);
   } catch (const cv::Exception& e) {
     ok = false;
   }
   if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot write image");
+  file.commit();
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/pcd_header.hpp"
@@ -170,9 +171,16 @@ template <typename PointT>
 void write_pcd(const std::string& path, const pcl::PointCloud<PointT>& cloud) {
   QuietPcl quiet;
   // PCL's compressed writer refuses an empty cloud; ASCII writes a valid empty file.
-  const int rc =
-      cloud.empty() ? pcl::io::savePCDFileASCII(path, cloud) : pcl::io::savePCDFileBinaryCompressed(path, cloud);
+  AtomicFile file(path);
+  int rc = -1;
+  try {
+    rc = cloud.empty() ? pcl::io::savePCDFileASCII(file.temp_path(), cloud)
+                       : pcl::io::savePCDFileBinaryCompressed(file.temp_path(), cloud);
+  } catch (const std::exception&) {
+    rc = -1;
+  }
   if (rc != 0) throw Error(ErrorKind::kOutput, path + ": cannot write PCD file");
+  file.commit();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 
 namespace graspga {
@@ -46,12 +47,14 @@ void save_line_plot(const std::string& path, const std::string& title, const std
   cv::putText(img, title, {L, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, xlabel, {W / 2 - 60, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, ylabel, {8, T - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  AtomicFile file(path);
   bool ok = false;
   try {
-    ok = cv::imwrite(path, img);
+    ok = cv::imwrite(file.temp_path(), img);
   } catch (const cv::Exception&) {
   }
   if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot write plot");
+  file.commit();
 }
 
 std::size_t draw_points(RgbImage& image, const CameraIntrinsics& K, const std::vector<Eigen::Vector3f>& pts,
