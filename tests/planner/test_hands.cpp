@@ -73,6 +73,22 @@ TEST(Hands, AJointCycleIsRefusedNotFollowedForever) {
                     "barrett.urdf");
 }
 
+TEST(Hands, NonFiniteNumbersAndZeroVectorsAreRefused) {
+  // Each used to load (and pass `hands --check`), then fail planning with a misleading exit 8.
+  expect_load_error(broken_copy("nan_limit", "barrett.yaml", "limits: [0, 3.14159265359]", "limits: [0, .nan]"),
+                    "dof 'spread': a limit is not a finite number");
+  expect_load_error(
+      broken_copy("inf_ratio", "barrett.yaml", "{joint: f1_spread, ratio: 0.5,", "{joint: f1_spread, ratio: .inf,"),
+      "the ratio or offset of joint 'f1_spread'");
+  expect_load_error(broken_copy("zero_approach", "barrett.yaml", "direction: [0, 0, 1]", "direction: [0, 0, 0]"),
+                    "approach.direction must be a non-zero vector");
+  expect_load_error(broken_copy("nan_contact", "barrett.yaml", "{link: palm, position: [-0.02, -0.01, 0]",
+                                "{link: palm, position: [-0.02, .nan, 0]"),
+                    "contact position: not finite");
+  // (A NaN in the URDF never reaches the hand: liburdfdom drops the element, and --check then
+  // reports the link without its collision shape.)
+}
+
 TEST(Hands, MalformedHandFilesNameTheProblem) {
   expect_load_error(broken_copy("joint", "barrett.yaml", "{joint: f1_spread,", "{joint: f1_sprad,"), "f1_sprad");
   expect_load_error(broken_copy("contact", "barrett.yaml", "{link: f3_distal,", "{link: f3_tip,"), "f3_tip");

@@ -218,6 +218,41 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
 
 }  // namespace
 
+/// Every number of a loaded hand finite and every range ordered (NaN passes `lower > upper`),
+/// so that `hands --check` and `plan` see the same hand: a NaN box used to pass the loader
+/// and fail planning with a misleading "no pregrasp".
+static void check_numbers(const HandModel& hand, const std::string& sidecar) {
+  auto finite = [&](bool ok, const std::string& file, const std::string& what) {
+    if (!ok) fail(file, what + " is not a finite number");
+  };
+  for (const auto& l : hand.links)
+    for (const auto& s : l.shapes) {
+      finite(s.size.allFinite(), hand.urdf_path, "link '" + l.name + "': a collision shape's size");
+      finite(s.X_LS.matrix().allFinite(), hand.urdf_path, "link '" + l.name + "': a collision shape's origin");
+    }
+  for (const auto& j : hand.joints) {
+    finite(j.X_PJ.matrix().allFinite(), hand.urdf_path, "joint '" + j.name + "': its origin");
+    finite(j.axis.allFinite(), hand.urdf_path, "joint '" + j.name + "': its axis");
+    finite(std::isfinite(j.lower) && std::isfinite(j.upper), hand.urdf_path, "joint '" + j.name + "': a limit");
+  }
+  for (const auto& d : hand.dofs) {
+    finite(std::isfinite(d.lower) && std::isfinite(d.upper), sidecar, "dof '" + d.name + "': a limit");
+    for (const auto& c : d.couplings)
+      finite(std::isfinite(c.ratio) && std::isfinite(c.offset), sidecar,
+             "dof '" + d.name + "': the ratio or offset of joint '" + hand.joints[c.joint].name + "'");
+  }
+  finite(hand.eg_origin.allFinite(), sidecar, "eigengrasps.origin");
+  finite(hand.eg_vectors.allFinite(), sidecar, "an eigengrasp vector");
+  finite(hand.eg_lower.allFinite() && hand.eg_upper.allFinite(), sidecar, "an eigengrasp amplitude limit");
+  for (Eigen::Index r = 0; r < hand.eg_lower.size(); ++r)
+    if (hand.eg_lower[r] > hand.eg_upper[r])
+      fail(sidecar, "eigengrasps.amplitude_limits[" + std::to_string(r) + "]: lower above upper");
+  finite(hand.X_BA.matrix().allFinite(), sidecar, "approach");
+  for (const auto& c : hand.contacts)
+    finite(c.p_L.allFinite() && c.n_L.allFinite(), sidecar,
+           "the contact on link '" + hand.links[static_cast<std::size_t>(c.link)].name + "'");
+}
+
 int HandModel::link_index(const std::string& n) const {
   for (std::size_t i = 0; i < links.size(); ++i)
     if (links[i].name == n) return static_cast<int>(i);
@@ -319,7 +354,9 @@ HandModel load_hand(const std::string& path) {
     }
 
     const Eigen::Vector3d pa = vec3(y["approach"]["position"], path, "approach.position");
-    const Eigen::Vector3d za = vec3(y["approach"]["direction"], path, "approach.direction").normalized();
+    const Eigen::Vector3d za_raw = vec3(y["approach"]["direction"], path, "approach.direction");
+    if (!(za_raw.norm() > 1e-9)) fail(path, "approach.direction must be a non-zero vector");
+    const Eigen::Vector3d za = za_raw.normalized();
     Eigen::Vector3d ya = vec3(y["approach"]["up"], path, "approach.up");
     ya = (ya - za * za.dot(ya));
     if (ya.norm() < 1e-9) fail(path, "approach.up must not be parallel to approach.direction");
@@ -344,6 +381,7 @@ HandModel load_hand(const std::string& path) {
   } catch (const YAML::Exception& e) {
     fail(path, std::string("malformed entry: ") + e.what());
   }
+  check_numbers(hand, path);
   return hand;
 }
 
