@@ -23,10 +23,10 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
   cmd.add_option("--intrinsics", o.input.intrinsics_path,
                  "camera intrinsics: ROS camera_info YAML or OpenCV calibration YAML (default for a depth image: "
                  "camera_info.yaml beside it, if present)");
-  cmd.add_option("--fx", o.fx, "focal length x, pixels (with --fy --cx --cy instead of --intrinsics)");
-  cmd.add_option("--fy", o.fy, "focal length y, pixels");
-  cmd.add_option("--cx", o.cx, "principal point x, pixels");
-  cmd.add_option("--cy", o.cy, "principal point y, pixels");
+  o.pinhole = {cmd.add_option("--fx", o.fx, "focal length x, pixels (with --fy --cx --cy instead of --intrinsics)"),
+               cmd.add_option("--fy", o.fy, "focal length y, pixels"),
+               cmd.add_option("--cx", o.cx, "principal point x, pixels"),
+               cmd.add_option("--cy", o.cy, "principal point y, pixels")};
   cmd.add_option("--rgb", o.input.rgb_path,
                  "colour image aligned with the depth image, for the overlay (default: rgb.png beside a depth image)");
   cmd.add_option("--depth-scale", o.input.depth_units_per_m, "16-bit depth units per metre (1000 = mm; TUM: 5000)")
@@ -71,12 +71,29 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
       ->capture_default_str();
 }
 
+namespace {
+
+/// A number from the command line: finite and within [lo, hi]. @throws Error(kUsage).
+void check_option(const char* name, double v, double lo, double hi) {
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw Error(ErrorKind::kUsage, std::string(name) + " must be a finite number in [" + std::to_string(lo) + ", " +
+                                       std::to_string(hi) + "], got " + std::to_string(v));
+}
+
+}  // namespace
+
 void PerceptionOptions::finalize() {
-  const int given = (fx > 0) + (fy > 0) + (cx != 0) + (cy != 0);
+  // Given on the command line, whatever the value (a principal point of 0 is valid).
+  int given = 0;
+  for (const CLI::Option* opt : pinhole) given += opt && opt->count() > 0;
   if (given > 0 && given < 4)
     throw Error(ErrorKind::kUsage,
                 "--fx --fy --cx --cy must be given together (got " + std::to_string(given) + " of 4)");
   if (given == 4) {
+    check_option("--fx", fx, 1e-6, 1e7);
+    check_option("--fy", fy, 1e-6, 1e7);
+    check_option("--cx", cx, -1e7, 1e7);
+    check_option("--cy", cy, -1e7, 1e7);
     CameraIntrinsics K;
     K.fx = fx;
     K.fy = fy;
@@ -96,8 +113,23 @@ void PerceptionOptions::finalize() {
     if (!(u.norm() > 0)) throw Error(ErrorKind::kUsage, "--up must be a non-zero vector");
     seg.plane.up_hint_C = u.normalized();
   }
-  if (seg.preprocess.voxel_leaf_m < 0) throw Error(ErrorKind::kUsage, "--voxel must be >= 0");
-  if (seg.plane.distance_threshold_m <= 0) throw Error(ErrorKind::kUsage, "--plane-dist must be > 0");
+  for (float v : crop) check_option("--crop", v, -1e4, 1e4);
+  for (float v : up) check_option("--up", v, -1e4, 1e4);
+  check_option("--depth-scale", input.depth_units_per_m, 1e-6, 1e9);
+  const PreprocessParams& pp = seg.preprocess;
+  check_option("--max-range", pp.max_range_m, 0, 1e4);
+  check_option("--voxel", pp.voxel_leaf_m, 0, 1);
+  check_option("--sor-k", pp.sor_mean_k, 0, 1000);
+  check_option("--sor-std", pp.sor_stddev_mul, 0, 1e3);
+  check_option("--plane-dist", seg.plane.distance_threshold_m, 1e-6, 1);
+  check_option("--plane-angle", seg.plane.max_angle_deg, 0, 90);
+  const ClusterParams& cl = seg.cluster;
+  check_option("--cluster-tol", cl.tolerance_m, 0, 1);
+  check_option("--min-points", cl.min_points, 1, 1e8);
+  check_option("--min-extent", cl.min_extent_m, 0, 100);
+  check_option("--max-extent", cl.max_extent_m, 0, 100);
+  check_option("--min-height", cl.min_height_m, 0, 100);
+  check_option("--max-height", cl.max_height_m, 0, 100);
   recon.completion = parse_completion_method(completion);
   recon.mesh = parse_mesh_method(mesh);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // `graspga segment`: options and the run function (apps/ wires modules, writes outputs).
 #include <CLI/CLI.hpp>
+#include <array>
 #include <string>
 
 #include "graspga/perception/perceive.hpp"
@@ -18,6 +19,7 @@ struct PerceptionOptions {
   std::string object = "largest";
   std::vector<int> object_pixel;
   std::string completion = "mirror", mesh = "hull";
+  std::array<CLI::Option*, 4> pinhole{};  ///< --fx --fy --cx --cy, to see which were given
   /// Applies the parsed strings and vectors to the params structs. @throws Error(kUsage).
   void finalize();
   TargetSelector selector() const;

@@ -24,6 +24,11 @@ CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const s
   K.cy = k[5];
   K.width = w;
   K.height = h;
+  for (double v : k)
+    if (!std::isfinite(v)) throw Error(ErrorKind::kBadInput, path + ": camera matrix has a value that is not finite");
+  if (w < 0 || h < 0)
+    throw Error(ErrorKind::kBadInput, path + ": image size " + std::to_string(w) + " x " + std::to_string(h) +
+                                          " (expected width and height >= 0)");
   if (!K.valid())
     throw Error(ErrorKind::kBadInput, path + ": camera matrix has non-positive focal lengths (fx=" +
                                           std::to_string(K.fx) + ", fy=" + std::to_string(K.fy) + ")");

@@ -144,6 +144,20 @@ TEST(Cli, BadInputsGiveDistinctCodesAndOneLine) {
   r = run("segment " + s + "/depth.png --intrinsics " + d + "/small.yaml --out " + d + "/o");
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
+  std::ofstream(d + "/negative.yaml") << "image_width: -640\nimage_height: 480\ncamera_matrix: {rows: 3, cols: 3, "
+                                         "data: [525, 0, 320, 0, 525, 240, 0, 0, 1]}\n";
+  r = run("segment " + s + "/depth.png --intrinsics " + d + "/negative.yaml --out " + d + "/o");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("image size -640"), std::string::npos) << r.out;
+  // Nonsense numbers are usage errors naming the option (they gave "no support plane" or
+  // "no finite point", or were accepted); a principal point of 0 is valid.
+  for (const char* bad : {"--voxel nan", "--plane-dist nan", "--fx inf --fy 525 --cx 320 --cy 240", "--max-range -1"}) {
+    r = run("segment " + s + "/depth.png " + bad + " --out " + d + "/o");
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << r.out;
+  }
+  r = run("segment " + s + "/depth.png --fx 525 --fy 525 --cx 0 --cy 0 -q --out " + d + "/pp0");
+  EXPECT_NE(r.code, 2) << "a principal point of 0 was refused: " << r.out;
 
   std::ofstream(d + "/nan.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT "
                                    "1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n";
