@@ -104,7 +104,8 @@ template <class P>
 nlohmann::json to_json(const P& params) {
   nlohmann::json j = nlohmann::json::object();
   JsonEcho echo(j);
-  visit(echo, const_cast<P&>(params));
+  P fields = params;  // visit() walks mutable fields; the echo only reads them
+  visit(echo, fields);
   return j;
 }
 
@@ -133,9 +134,9 @@ class CliValues {
 template <class P>
 void apply_preset(CLI::App& cmd, const P& preset) {
   CliValues def, pre;
-  P defaults{};
+  P defaults{}, fields = preset;
   visit(def, defaults);
-  visit(pre, const_cast<P&>(preset));
+  visit(pre, fields);
   for (const auto& [name, value] : pre.values) {
     if (def.values[name] == value) continue;
     CLI::Option* opt = cmd.get_option("--" + name);

@@ -332,9 +332,9 @@ int run_plan(PlanOptions& o) {
   const auto t3 = Clock::now();
   const GraspProblem problem(std::move(hand), model, o.params.problem);
   const auto t4 = Clock::now();
-  ProgressBar bar(!o.quiet, o.params.search.termination().max_evaluations
-                                ? o.params.search.termination().max_evaluations
-                                : o.params.search.generations * (o.params.search.ga.population + 2));
+  const Termination budget = o.params.search.termination();
+  ProgressBar bar(!o.quiet, budget.max_evaluations ? budget.max_evaluations
+                                                   : budget.max_generations * (o.params.search.ga.population + 2));
   const PlanResult result = plan(problem, o.params, [&](const HistoryRow& row) { bar.update(row); });
   bar.finish();
   const auto t6 = Clock::now();

@@ -189,13 +189,16 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
       for (int pose = 0; pose < bp.poses; ++pose)
         for (int view = 0; view < bp.views; ++view) {
           const JudgedScene scene = make_scene(obj, mesh, pose, view, bp, recon);
-          // --oracle: plan on the truth itself, in a frame T where the true table is z = 0.
+          // What every configuration plans on, built once per scene: the model, or with
+          // --oracle the truth itself, in a frame T where the true table is z = 0.
           TriangleMesh truth_T;
-          ObjectGeometry oracle;
+          ObjectGeometry planned_on;
           if (bp.oracle && scene.segmented) {
             truth_T = scene.truth;
             truth_T.transform(table_frame(scene.table_O).cast<float>());
-            oracle = make_object_geometry(sample_surface(truth_T, 3000, 11), truth_T);
+            planned_on = make_object_geometry(sample_surface(truth_T, 3000, 11), truth_T);
+          } else if (scene.segmented) {
+            planned_on = make_object_geometry(scene.model);
           }
           // The truth the grasps are judged on: in T (table z = 0) when the plan was made there.
           const TriangleMesh& judged_mesh = bp.oracle ? truth_T : scene.truth;
@@ -216,7 +219,7 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
             row.model_to_truth_p90_mm = scene.model_p90_mm;
             GroundTruthVerdict v;
             if (scene.segmented) {
-              ObjectGeometry geometry = bp.oracle ? oracle : make_object_geometry(scene.model);
+              ObjectGeometry geometry = planned_on;
               PlannerParams params = cfg.params;
               // The same ranking, not cut.
               if (bp.all_candidates) params.selection.top = std::max(params.selection.top, params.selection.candidates);

@@ -77,8 +77,8 @@ struct RangeCheck {
   template <class E>
   void choice(const char*, const E&, const std::string&) {}
   template <class S>
-  void group(const char*, const S& s) {
-    visit(*this, const_cast<S&>(s));
+  void group(const char*, S& s) {
+    visit(*this, s);
   }
 };
 
@@ -86,7 +86,8 @@ struct RangeCheck {
 
 void PlannerParams::validate() const {
   RangeCheck check;
-  visit(check, const_cast<PlannerParams&>(*this));
+  PlannerParams fields = *this;  // visit() walks mutable fields; the check only reads them
+  visit(check, fields);
   if (search.ga.population % 2) throw Error(ErrorKind::kUsage, "--population must be even and >= 2");
 }
 

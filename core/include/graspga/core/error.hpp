@@ -19,27 +19,6 @@ enum class ErrorKind {
   kNoPregrasp,  ///< the planner found no collision-free pregrasp
 };
 
-/// A short stable name of the kind ("bad_input", ...), for JSON and logs.
-inline const char* to_string(ErrorKind k) {
-  switch (k) {
-    case ErrorKind::kUsage:
-      return "usage";
-    case ErrorKind::kBadInput:
-      return "bad_input";
-    case ErrorKind::kEmptyCloud:
-      return "empty_cloud";
-    case ErrorKind::kNoPlane:
-      return "no_plane";
-    case ErrorKind::kNoObject:
-      return "no_object";
-    case ErrorKind::kOutput:
-      return "output";
-    case ErrorKind::kNoPregrasp:
-      return "no_pregrasp";
-  }
-  return "unknown";
-}
-
 class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
