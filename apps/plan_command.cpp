@@ -104,8 +104,21 @@ struct PlanRun {
   const PlanResult& result;
 };
 
-json grasp_json(const HandModel& hand, const Eigen::Isometry3d& X_CO, const PlannedGrasp& c, std::size_t rank,
+/// A contact farther than this from every observed point lies on inferred surface.
+constexpr double kObservedWithinM = 0.01;
+
+json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGrasp& c, std::size_t rank,
                 double friction) {
+  const Eigen::Isometry3d X_CO = model.X_CO.cast<double>();
+  std::vector<Eigen::Vector3d> contact_points;
+  for (const auto& gc : c.closed.contacts) contact_points.push_back(gc.p_O);
+  const std::vector<double> to_seen = distance_to_observed_O(model, contact_points);
+  int on_inferred = 0;
+  double farthest = 0;
+  for (double d : to_seen) {
+    on_inferred += d > kObservedWithinM;
+    farthest = std::max(farthest, d);
+  }
   const Pregrasp& p = c.pregrasp;
   json dofs = json::object(), joints = json::object(), cdofs = json::object(), cjoints = json::object(),
        sdofs = json::object();
@@ -158,7 +171,10 @@ json grasp_json(const HandModel& hand, const Eigen::Isometry3d& X_CO, const Plan
             {"force_closure", c.quality.force_closure},
             {"epsilon", c.quality.epsilon},
             {"volume", c.quality.volume},
-            {"friction", friction}}}};
+            {"friction", friction},
+            {"contacts_on_observed", static_cast<int>(to_seen.size()) - on_inferred},
+            {"contacts_on_inferred", on_inferred},
+            {"farthest_contact_from_observed_m", to_seen.empty() ? json(nullptr) : json(farthest)}}}};
 }
 
 /// grasps.json (docs/formats.md), less its timings.
@@ -171,9 +187,13 @@ json grasps_json(const PlanRun& run) {
   json j;
   j["schema"] = "graspga.grasps/1";
   j["units"] = "metres and radians; Q and per-contact terms in millimetres (the paper's convention)";
-  j["frames"] = {{"camera", "camera optical frame C (x right, y down, z forward)"},
-                 {"object", "object frame O: origin at the base centre on the table, z up along the table normal"},
-                 {"hand", "the pose given is that of the hand's URDF base link"}};
+  j["frames"] = {
+      {"camera", run.model.has_table ? "camera optical frame C (x right, y down, z forward)"
+                                     : "the input's own frame C (the mesh's or the cloud's)"},
+      {"object", run.model.has_table
+                     ? "object frame O: origin at the base centre on the table, z up along the table normal"
+                     : "object frame O: C's axes, origin at the bottom centre of the object's box (no table)"},
+      {"hand", "the pose given is that of the hand's URDF base link"}};
   j["input"] = {{"path", spec.path}, {"intrinsics", spec.intrinsics_path}, {"points", input.cloud.size()}};
   j["hand"] = {
       {"name", hand.name},        {"sidecar", hand.sidecar_path},           {"urdf", hand.urdf_path},
@@ -193,18 +213,37 @@ json grasps_json(const PlanRun& run) {
                  {"radius_m", object.radius_m},
                  {"points", run.model.points_C.size()},
                  {"observed_points", run.model.observed_count()},
+                 {"carved_points", run.model.carved_count},
+                 {"free_space", run.model.free_space},
                  {"mesh_triangles", run.model.mesh_C.triangles.size()}};
   const Plane& plane = run.perceived.scene.plane;
   j["table_plane_C"] = {plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d};
+  const ObjectSegment& target = run.perceived.scene.objects[static_cast<std::size_t>(run.perceived.target)];
+  j["segmentation"] = {{"plane", run.perceived.scene.plane_report},
+                       {"has_table", run.perceived.scene.has_table},
+                       {"up_given", run.perception.seg.plane.up_hint_C.has_value()},
+                       {"objects", run.perceived.scene.objects.size()},
+                       {"target_status", target.status()},
+                       {"target_cut_by", target.cut_by}};
   j["pregrasps"] = json::array();
   for (std::size_t rank = 0; rank < r.grasps.size(); ++rank)
-    j["pregrasps"].push_back(grasp_json(hand, X_CO, r.grasps[rank], rank, run.params.problem.friction));
+    j["pregrasps"].push_back(grasp_json(hand, run.model, r.grasps[rank], rank, run.params.problem.friction));
   j["verification"] = {{"candidates_examined", r.selection.candidates},
                        {"rejected_by_fcl", r.selection.rejected_by_fcl},
                        {"rejected_by_max_q", r.selection.rejected_by_q},
                        {"max_q_mm", run.params.selection.max_q_mm}};
   if (!r.diagnosis.empty()) j["diagnosis"] = r.diagnosis;
-  if (!r.warnings.empty()) j["warnings"] = r.warnings;
+  std::vector<std::string> warnings = run.perceived.warnings;
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+  if (!r.grasps.empty()) {
+    const auto& best = j["pregrasps"][0]["closed_grasp"];
+    const int inferred = best["contacts_on_inferred"];
+    if (inferred > 0)
+      warnings.push_back("grasp 0 touches inferred surface: " + std::to_string(inferred) + " of its " +
+                         std::to_string(inferred + best["contacts_on_observed"].get<int>()) +
+                         " contacts lie more than 1 cm from every observed point (the completion guessed that side)");
+  }
+  if (!warnings.empty()) j["warnings"] = warnings;
   return j;
 }
 
@@ -273,7 +312,9 @@ void save_overlay(const std::string& path, const PlanRun& run) {
   save_rgb_png(path, img);
 }
 
-void print_summary(const PlanRun& run, const std::string& grasps_path, double total_ms) {
+/// `warnings`: those of the plan (the perception's were printed when they arose).
+void print_summary(const PlanRun& run, const std::vector<std::string>& warnings, const std::string& grasps_path,
+                   double total_ms) {
   const PlanResult& r = run.result;
   const PlannerParams& p = run.params;
   const Pregrasp& best = r.grasps[0].pregrasp;
@@ -306,7 +347,7 @@ void print_summary(const PlanRun& run, const std::string& grasps_path, double to
     std::cout << "escalation: the best grasp was weak on the model (no force closure, or epsilon below "
               << p.escalation.below << "), so the best " << p.escalation.candidates << " climbed " << p.escalation.steps
               << " steps more\n";
-  for (const auto& w : r.warnings) std::cout << "warning: " << w << "\n";
+  for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
   std::cout << r.grasps.size() << " pregrasp(s) written to " << grasps_path << " in " << static_cast<int>(total_ms)
             << " ms\n";
 }
@@ -326,9 +367,16 @@ int run_plan(PlanOptions& o) {
   HandModel hand = load_hand(find_hand(o.hand));  // a bad hand fails before any work
   const auto t0 = Clock::now();
   const Perceived perceived = perceive(po.input, po.seg, po.selector());
+  print_perception(perceived, o.quiet);
+  if (perceived.target < 0) {  // nothing to plan on: the segmentation is what the user needs to see
+    std::vector<ObjectModel> models;
+    for (const auto& obj : perceived.scene.objects) models.push_back(build_target_model(perceived, obj.id, po.recon));
+    json sj = segments_json(po, perceived, models);
+    write_segmentation(o.out, po, perceived, models, sj);
+    throw Error(ErrorKind::kUsage, perceived.target_error + " (the segmentation was written to " + o.out + ")");
+  }
   const auto t2 = Clock::now();
-  const ObjectModel model = build_object_model(perceived.scene.objects[static_cast<std::size_t>(perceived.target)],
-                                               perceived.scene.plane, po.recon);
+  const ObjectModel model = build_target_model(perceived, perceived.target, po.recon);
   const auto t3 = Clock::now();
   const GraspProblem problem(std::move(hand), model, o.params.problem);
   const auto t4 = Clock::now();
@@ -366,7 +414,13 @@ int run_plan(PlanOptions& o) {
     for (const auto& r : result.diagnosis) msg += "; " + r;
     throw Error(ErrorKind::kNoPregrasp, msg);
   }
-  if (!o.quiet) print_summary(run, (fs::path(o.out) / "grasps.json").string(), ms(t0, t7));
+  if (!o.quiet) {
+    std::vector<std::string> plan_warnings;
+    if (j.contains("warnings"))
+      for (std::size_t k = perceived.warnings.size(); k < j["warnings"].size(); ++k)
+        plan_warnings.push_back(j["warnings"][k].get<std::string>());
+    print_summary(run, plan_warnings, (fs::path(o.out) / "grasps.json").string(), ms(t0, t7));
+  }
   return 0;
 }
 

@@ -43,11 +43,16 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
       ->capture_default_str();
   auto& pl = o.seg.plane;
   cmd.add_option("--plane-dist", pl.distance_threshold_m, "table RANSAC inlier distance, m")->capture_default_str();
-  cmd.add_option("--plane-angle", pl.max_angle_deg, "largest angle between the table normal and --up, degrees")
+  cmd.add_option("--plane-angle", pl.max_angle_deg, "with --up: largest angle between the table normal and it, degrees")
       ->capture_default_str();
-  cmd.add_option("--up", o.up, "expected table normal in the camera frame: X,Y,Z (default 0,-1,0: camera looking down)")
+  cmd.add_option("--up", o.up,
+                 "the table's up direction in the input frame, X,Y,Z (e.g. 0,-1,0 for a level camera, 0,0,1 for a "
+                 "world-frame scan); default: found from the scene, whatever the camera's orientation")
       ->delimiter(',')
       ->expected(3);
+  cmd.add_flag("--no-table", o.seg.no_table,
+               "the input is one object alone (no table): plan on the whole cloud, no completion (also chosen, "
+               "with a warning, when no plane carries an object and the cloud is object-sized)");
   auto& cl = o.seg.cluster;
   cmd.add_option("--cluster-tol", cl.tolerance_m, "Euclidean cluster tolerance, m (0 = 2.5 x voxel)")
       ->capture_default_str();
@@ -58,7 +63,9 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
       ->capture_default_str();
   cmd.add_option("--max-height", cl.max_height_m, "object points end this high above the table, m")
       ->capture_default_str();
-  cmd.add_option("--object", o.object, "target object: largest, nearest, or an id K from segments.json")
+  cmd.add_option("--object", o.object,
+                 "target object: best (the largest seen whole: not cut by the image border, crop box or a limit, "
+                 "not a fragment), largest, nearest, or an id K from segments.json")
       ->capture_default_str();
   cmd.add_option("--object-pixel", o.object_pixel, "target object by a pixel U,V of an organized input")
       ->delimiter(',')
@@ -178,40 +185,16 @@ json matrix(const Eigen::Isometry3f& X) {
 
 }  // namespace
 
-int run_segment(SegmentOptions& opt) {
-  using Clock = std::chrono::steady_clock;
-  if (!opt.config.empty()) apply_config_file(*opt.command, opt.config);
-  if (opt.print_config) {
-    std::cout << describe_options(*opt.command);
-    return 0;
-  }
-  PerceptionOptions po = opt.perception;
-  po.finalize();
-  const auto t0 = Clock::now();
-  const Perceived perceived = perceive(po.input, po.seg, po.selector());
+json segments_json(const PerceptionOptions& po, const Perceived& perceived, const std::vector<ObjectModel>& models) {
   const LoadedInput& input = perceived.input;
   const Scene& scene = perceived.scene;
   const int target = perceived.target;
-  const auto t2 = Clock::now();
-  std::vector<ObjectModel> models;
-  for (const auto& obj : scene.objects) models.push_back(build_object_model(obj, scene.plane, po.recon));
-  const auto t3 = Clock::now();
-
-  std::error_code ec;
-  fs::create_directories(opt.out, ec);
-  if (ec || !fs::is_directory(opt.out))
-    throw Error(ErrorKind::kOutput, opt.out + ": cannot create the output folder (" + ec.message() + ")");
-  auto out_path = [&](const std::string& name) {
-    const std::string p = (fs::path(opt.out) / name).string();
-    check_not_an_input(p, po.input);
-    return p;
-  };
-
   json j;
   j["schema"] = "graspga.segments/1";
   j["input"] = {{"path", po.input.path},
                 {"kind", input.kind == InputKind::kDepthImage ? "depth_image"
                          : input.kind == InputKind::kPcd      ? "pcd"
+                         : input.kind == InputKind::kMesh     ? "mesh"
                                                               : "ply"},
                 {"points", input.cloud.size()},
                 {"finite_points", input.cloud.count_finite()},
@@ -224,43 +207,85 @@ int run_segment(SegmentOptions& opt) {
                                 {"cx", input.intrinsics->cx},
                                 {"cy", input.intrinsics->cy}};
   j["frame"] = "camera optical frame (x right, y down, z forward), metres";
+  json candidates = json::array();
+  for (const auto& c : scene.candidates)
+    candidates.push_back(
+        {{"coefficients", {c.plane.normal_C.x(), c.plane.normal_C.y(), c.plane.normal_C.z(), c.plane.d}},
+         {"inliers", c.plane.inlier_count},
+         {"score", c.score},
+         {"objects_complete", c.complete},
+         {"objects_cut", c.cut},
+         {"furniture", c.furniture}});
   j["plane"] = {
       {"coefficients", {scene.plane.normal_C.x(), scene.plane.normal_C.y(), scene.plane.normal_C.z(), scene.plane.d}},
-      {"equation", "a x + b y + c z + d = 0, (a, b, c) unit, towards the camera"},
-      {"inliers", scene.plane.inlier_count}};
+      {"equation", "a x + b y + c z + d = 0, (a, b, c) unit, up: the side the objects stand on"},
+      {"inliers", scene.plane.inlier_count},
+      {"has_table", scene.has_table},
+      {"up_given", po.seg.plane.up_hint_C.has_value()},
+      {"report", scene.plane_report},
+      {"candidates", candidates}};
   j["filtered_points"] = scene.filtered_point_count;
-  j["target"] = target;
+  j["target"] = target >= 0 ? json(target) : json(nullptr);
+  if (!perceived.target_error.empty()) j["target_error"] = perceived.target_error;
+  j["objects"] = json::array();
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
     const auto& o = scene.objects[k];
-    const auto& m = models[k];
     const std::string stem = "object_" + std::to_string(k);
     json e = {{"id", o.id},
               {"label", o.id + 2},
               {"target", o.id == target},
+              {"status", o.status()},
+              {"cut_by", o.cut_by},
               {"points", o.points_C.size()},
               {"input_points", o.input_point_count},
               {"centroid_m", vec(o.centroid_C)},
               {"bbox_min_m", vec(o.bbox_min_C)},
               {"bbox_max_m", vec(o.bbox_max_C)},
-              {"height_above_table_m", o.height_m},
-              {"model",
-               {{"X_CO", matrix(m.X_CO)},
-                {"extent_O_m", vec(m.extent_O)},
-                {"radius_m", m.radius_m},
-                {"observed_points", m.observed_count()},
-                {"inferred_points", m.points_C.size() - m.observed_count()},
-                {"completion", to_string(po.recon.completion)},
-                {"mirror_axis_shift_m", m.mirror_shift_m},
-                {"mesh", to_string(po.recon.mesh)},
-                {"mesh_vertices", m.mesh_C.vertices.size()},
-                {"mesh_triangles", m.mesh_C.triangles.size()},
-                {"mesh_open_edges", m.mesh_C.open_edge_count()}}},
-              {"files",
-               {{"cloud", stem + ".pcd"},
-                {"completed_cloud", stem + "_completed.pcd"},
-                {"mesh_ply", stem + ".ply"},
-                {"mesh_obj", stem + ".obj"}}}};
+              {"height_above_table_m", o.height_m}};
+    if (k < models.size()) {
+      const auto& m = models[k];
+      const std::size_t inferred = m.points_C.size() - m.observed_count();
+      e["model"] = {{"X_CO", matrix(m.X_CO)},
+                    {"extent_O_m", vec(m.extent_O)},
+                    {"radius_m", m.radius_m},
+                    {"observed_points", m.observed_count()},
+                    {"inferred_points", inferred},
+                    {"inferred_share", m.points_C.empty() ? 0.0 : double(inferred) / double(m.points_C.size())},
+                    {"carved_points", m.carved_count},
+                    {"free_space", m.free_space},
+                    {"completion", to_string(po.recon.completion)},
+                    {"mirror_axis_shift_m", m.mirror_shift_m},
+                    {"mesh", to_string(po.recon.mesh)},
+                    {"mesh_vertices", m.mesh_C.vertices.size()},
+                    {"mesh_triangles", m.mesh_C.triangles.size()},
+                    {"mesh_open_edges", m.mesh_C.open_edge_count()}};
+      e["files"] = {{"cloud", stem + ".pcd"},
+                    {"completed_cloud", stem + "_completed.pcd"},
+                    {"mesh_ply", stem + ".ply"},
+                    {"mesh_obj", stem + ".obj"}};
+    }
     j["objects"].push_back(e);
+  }
+  if (!perceived.warnings.empty()) j["warnings"] = perceived.warnings;
+  return j;
+}
+
+void write_segmentation(const std::string& out_dir, const PerceptionOptions& po, const Perceived& perceived,
+                        const std::vector<ObjectModel>& models, json& j) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir))
+    throw Error(ErrorKind::kOutput, out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  auto out_path = [&](const std::string& name) {
+    const std::string p = (fs::path(out_dir) / name).string();
+    check_not_an_input(p, po.input);
+    return p;
+  };
+  const LoadedInput& input = perceived.input;
+  const Scene& scene = perceived.scene;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    const auto& m = models[k];
+    const std::string stem = "object_" + std::to_string(k);
     Cloud seen, all;
     for (std::size_t i = 0; i < m.points_C.size(); ++i) {
       all.points.push_back(m.points_C[i]);
@@ -279,35 +304,69 @@ int run_segment(SegmentOptions& opt) {
   }
   if (input.cloud.organized()) {
     save_label_png(out_path("labels.png"), input.cloud.width, input.cloud.height, scene.labels);
-    save_rgb_png(out_path("overlay.png"), draw_label_overlay(input, scene.labels, target));
+    save_rgb_png(out_path("overlay.png"), draw_label_overlay(input, scene.labels, perceived.target));
     j["files"] = {{"labels", "labels.png"}, {"overlay", "overlay.png"}};
   } else {
     save_labeled_pcd(out_path("labels.pcd"), input.cloud, scene.labels);
     j["files"] = {{"labels", "labels.pcd"}, {"overlay", nullptr}};
     j["notes"].push_back("no overlay.png: an unorganized cloud has no image grid to draw on");
   }
-  const auto t4 = Clock::now();
+  write_file_atomically(out_path("segments.json"), j.dump(2) + '\n');
+}
+
+void print_perception(const Perceived& perceived, bool quiet) {
+  if (!quiet) std::cout << perceived.scene.plane_report << "\n";
+  for (const auto& w : perceived.warnings) std::cerr << "warning: " << w << "\n";
+}
+
+int run_segment(SegmentOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  if (!opt.config.empty()) apply_config_file(*opt.command, opt.config);
+  if (opt.print_config) {
+    std::cout << describe_options(*opt.command);
+    return 0;
+  }
+  PerceptionOptions po = opt.perception;
+  po.finalize();
+  const auto t0 = Clock::now();
+  const Perceived perceived = perceive(po.input, po.seg, po.selector());
+  const Scene& scene = perceived.scene;
+  const int target = perceived.target;
+  const auto t2 = Clock::now();
+  std::vector<ObjectModel> models;
+  for (const auto& obj : scene.objects) models.push_back(build_target_model(perceived, obj.id, po.recon));
+  const auto t3 = Clock::now();
+  json j = segments_json(po, perceived, models);
   auto ms = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
   };
   j["timings_ms"] = {{"load", perceived.load_ms},         {"preprocess", scene.times.preprocess_ms},
                      {"plane", scene.times.plane_ms},     {"clusters", scene.times.cluster_ms},
                      {"normals", scene.times.normals_ms}, {"labels", scene.times.labels_ms},
-                     {"reconstruction", ms(t2, t3)},      {"write", ms(t3, t4)}};
-  { write_file_atomically(out_path("segments.json"), j.dump(2) + '\n'); }
+                     {"reconstruction", ms(t2, t3)}};
+  write_segmentation(opt.out, po, perceived, models, j);
+  const auto t4 = Clock::now();
+  print_perception(perceived, opt.quiet);
+  if (target < 0)
+    throw Error(ErrorKind::kUsage, perceived.target_error + " (the segmentation was written to " + opt.out + ")");
   if (!opt.quiet) {
-    const auto& o = scene.objects[static_cast<std::size_t>(target)];
-    std::cout << "table: " << scene.plane.inlier_count << " inlier points; " << scene.objects.size()
-              << " object(s) on it\n";
-    for (const auto& ob : scene.objects)
-      std::cout << "  object " << ob.id << (ob.id == target ? " (target)" : "") << ": " << ob.points_C.size()
-                << " points, " << static_cast<int>(std::lround(ob.height_m * 1000)) << " mm tall, centroid ["
-                << ob.centroid_C.x() << ", " << ob.centroid_C.y() << ", " << ob.centroid_C.z() << "] m\n";
-    std::cout << "target " << target << ": " << models[static_cast<std::size_t>(target)].points_C.size()
-              << " model points (" << models[static_cast<std::size_t>(target)].observed_count() << " observed), mesh "
-              << models[static_cast<std::size_t>(target)].mesh_C.triangles.size() << " triangles; " << (void(o), "")
-              << "wrote " << (fs::path(opt.out) / "segments.json").string() << " in " << static_cast<int>(ms(t0, t4))
-              << " ms\n";
+    if (scene.has_table)
+      std::cout << "table: " << scene.plane.inlier_count << " inlier points; " << scene.objects.size()
+                << " object(s) on it\n";
+    else
+      std::cout << "no table: one object alone\n";
+    for (const auto& ob : scene.objects) {
+      std::string cut;
+      for (const auto& c : ob.cut_by) cut += (cut.empty() ? " by " : ", ") + c;
+      std::cout << "  object " << ob.id << (ob.id == target ? " (target)" : "") << ": " << ob.status() << cut << ", "
+                << ob.points_C.size() << " points, " << static_cast<int>(std::lround(ob.height_m * 1000))
+                << " mm tall, centroid [" << ob.centroid_C.x() << ", " << ob.centroid_C.y() << ", " << ob.centroid_C.z()
+                << "] m\n";
+    }
+    const auto& m = models[static_cast<std::size_t>(target)];
+    std::cout << "target " << target << ": " << m.points_C.size() << " model points (" << m.observed_count()
+              << " observed), mesh " << m.mesh_C.triangles.size() << " triangles; wrote "
+              << (fs::path(opt.out) / "segments.json").string() << " in " << static_cast<int>(ms(t0, t4)) << " ms\n";
   }
   return 0;
 }

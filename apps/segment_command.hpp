@@ -1,6 +1,7 @@
 #pragma once
 // `graspga segment`: options and the run function (apps/ wires modules, writes outputs).
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <array>
 #include <string>
 
@@ -16,7 +17,7 @@ struct PerceptionOptions {
   SegmentationParams seg;
   ReconstructionParams recon;
   std::vector<float> crop, up;
-  std::string object = "largest";
+  std::string object = "best";
   std::vector<int> object_pixel;
   std::string completion = "mirror", mesh = "hull";
   std::array<CLI::Option*, 4> pinhole{};  ///< --fx --fy --cx --cy, to see which were given
@@ -38,6 +39,16 @@ struct SegmentOptions {
 
 void add_segment_command(CLI::App& app, SegmentOptions& o);
 int run_segment(SegmentOptions& o);
+
+/// segments.json (docs/formats.md) of a perceived scene; `models` one per object, or empty.
+nlohmann::json segments_json(const PerceptionOptions& po, const Perceived& perceived,
+                             const std::vector<ObjectModel>& models);
+/// Writes segments.json (`j`, with its files added), the labels, the overlay and each
+/// model's clouds and meshes into `out_dir` (created).
+void write_segmentation(const std::string& out_dir, const PerceptionOptions& po, const Perceived& perceived,
+                        const std::vector<ObjectModel>& models, nlohmann::json& j);
+/// The plane report on stdout (unless quiet), the warnings on stderr.
+void print_perception(const Perceived& perceived, bool quiet);
 
 /// Refuses to write into `path` when it is one of the user's input files.
 void check_not_an_input(const std::string& path, const InputSpec& in);

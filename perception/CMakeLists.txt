@@ -8,6 +8,7 @@ add_library(graspga_perception
   src/segmentation.cpp
   src/input.cpp
   src/perceive.cpp
+  src/free_space.cpp
   src/overlay.cpp
   src/plot.cpp)
 target_include_directories(graspga_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -90,7 +90,8 @@ JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pos
   const auto t_seg = Clock::now();
   try {
     const Scene scene = segment_scene(cloud, {});
-    s.model = build_object_model(scene.objects.at(0), scene.plane, recon);
+    const FreeSpace free_space = FreeSpace::from_input(cloud, spec.K);
+    s.model = build_object_model(scene.objects.at(choose_target(scene, cloud, {})), scene.plane, recon, &free_space);
   } catch (const Error&) {
     s.segmented = false;
   }

@@ -7,7 +7,11 @@ namespace graspga {
 LoadedInput load_input(const InputSpec& spec) {
   LoadedInput in;
   in.kind = input_kind(spec.path);
-  if (in.kind == InputKind::kDepthImage) {
+  if (in.kind == InputKind::kMesh) {
+    in.mesh = load_mesh(spec.path);
+    in.cloud.points = in.mesh.vertices;
+    in.cloud.width = static_cast<int>(in.cloud.points.size());
+  } else if (in.kind == InputKind::kDepthImage) {
     DepthImage depth = load_depth_image(spec.path, spec.depth_units_per_m);
     CameraIntrinsics K;
     if (spec.intrinsics) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/mesh.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
@@ -25,10 +26,12 @@ InputKind input_kind(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".pcd") return InputKind::kPcd;
-  if (ext == ".ply") return InputKind::kPly;
+  if (ext == ".ply") return ply_has_faces(path) ? InputKind::kMesh : InputKind::kPly;
+  if (ext == ".obj" || ext == ".stl") return InputKind::kMesh;
   if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".exr") return InputKind::kDepthImage;
-  throw Error(ErrorKind::kBadInput, path + ": unknown input type '" + ext +
-                                        "' (expected .pcd or .ply cloud, or a .png/.tif/.tiff/.exr depth image)");
+  throw Error(ErrorKind::kBadInput,
+              path + ": unknown input type '" + ext +
+                  "' (expected a .pcd or .ply cloud, a .obj/.stl/.ply mesh, or a .png/.tif/.tiff/.exr depth image)");
 }
 
 }  // namespace graspga

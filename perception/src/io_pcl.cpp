@@ -206,7 +206,7 @@ Cloud load_cloud(const std::string& path) {
       throw Error(ErrorKind::kBadInput, path + ": malformed PCD: " + e.what());
     }
     if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
-  } else if (kind == InputKind::kPly) {
+  } else if (kind == InputKind::kPly || (kind == InputKind::kMesh && read_head(path, 3) == "ply")) {
     if (read_head(path, 3) != "ply")
       throw Error(ErrorKind::kBadInput, path + ": not a PLY file (expected the magic word 'ply')");
     pcl::PLYReader reader;

@@ -1,15 +1,58 @@
 #include "graspga/perception/perceive.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+
+#include "graspga/core/error.hpp"
 
 namespace graspga {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// The whole cloud (filtered, or as given for a mesh's vertices) as the one object.
+Scene object_alone(const Cloud& cloud, const SegmentationParams& params, bool filter) {
+  Scene s;
+  s.has_table = false;
+  const Cloud pts = filter ? preprocess(cloud, params.preprocess) : cloud;
+  s.filtered_point_count = pts.size();
+  ObjectSegment o;
+  o.points_C = pts.points;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& q : o.points_C) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+    sum += q.cast<double>();
+  }
+  if (o.points_C.empty()) throw Error(ErrorKind::kEmptyCloud, "no finite point in the input");
+  o.centroid_C = (sum / static_cast<double>(o.points_C.size())).cast<float>();
+  for (const auto& q : o.points_C) {
+    const Eigen::Vector3f d = q - o.centroid_C;
+    o.normals_C.push_back(d.norm() > 1e-9f ? Eigen::Vector3f(d.normalized()) : Eigen::Vector3f::UnitZ());
+  }
+  o.bbox_min_C = lo;
+  o.bbox_max_C = hi;
+  o.height_m = hi.z() - lo.z();
+  s.labels.assign(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (is_finite(cloud.points[i])) {
+      s.labels[i] = 2;
+      ++o.input_point_count;
+    }
+  s.objects.push_back(std::move(o));
+  return s;
+}
+
+}  // namespace
+
 InputSpec with_companion_files(InputSpec spec) {
   const fs::path path(spec.path);
-  if (spec.path.empty() || path.extension() == ".pcd" || path.extension() == ".ply") return spec;
+  if (spec.path.empty() || path.extension() == ".pcd" || path.extension() == ".ply" || path.extension() == ".obj" ||
+      path.extension() == ".stl")
+    return spec;
   const fs::path dir = path.parent_path();
   if (spec.intrinsics_path.empty() && !spec.intrinsics && fs::is_regular_file(dir / "camera_info.yaml"))
     spec.intrinsics_path = (dir / "camera_info.yaml").string();
@@ -24,8 +67,40 @@ Perceived perceive(const InputSpec& input, const SegmentationParams& params, con
   const auto t0 = Clock::now();
   p.input = load_input(input);
   const auto t1 = Clock::now();
-  p.scene = segment_scene(p.input.cloud, params);
-  p.target = choose_target(p.scene, p.input.cloud, target);
+  if (p.input.kind == InputKind::kMesh) {
+    p.scene = object_alone(p.input.cloud, params, false);
+    p.scene.plane_report = "a mesh (" + std::to_string(p.input.mesh.triangles.size()) +
+                           " triangles): planned on as given, in its own frame, no table";
+  } else if (params.no_table) {
+    p.scene = object_alone(p.input.cloud, params, true);
+    p.scene.plane_report = "no table (--no-table): the cloud is one object seen alone";
+  } else {
+    try {
+      p.scene = segment_scene(p.input.cloud, params);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kNoPlane && e.kind() != ErrorKind::kNoObject) throw;
+      Scene alone = object_alone(p.input.cloud, params, true);
+      const auto& o = alone.objects[0];
+      const float size = (o.bbox_max_C - o.bbox_min_C).maxCoeff();
+      if (!(size <= params.cluster.max_extent_m)) throw;
+      p.scene = std::move(alone);
+      p.scene.plane_report = "no support plane with an object on it, and the whole cloud is object-sized (" +
+                             std::to_string(static_cast<int>(std::lround(1000 * size))) +
+                             " mm): taken as one object seen alone";
+      p.scene.warnings.push_back("no table found (" + std::string(e.what()) +
+                                 "): the cloud is planned on as one object alone, with no table and no completion "
+                                 "of its unseen side; give --no-table to say so, or --up / --crop if there is a table");
+    }
+  }
+  p.warnings = p.scene.warnings;
+  p.free_space = FreeSpace::from_input(p.input.cloud, p.input.intrinsics);
+  try {
+    p.target = choose_target(p.scene, p.input.cloud, target, &p.warnings);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kUsage) throw;
+    p.target = -1;
+    p.target_error = e.what();
+  }
   p.load_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   p.segment_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   return p;

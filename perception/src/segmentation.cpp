@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 
 #include "graspga/core/error.hpp"
 #include "pcl_bridge.hpp"
@@ -33,14 +34,18 @@ struct PlaneCandidate {
   pcl::PointIndices::Ptr inliers;
 };
 
-/// RANSAC for a plane whose normal is within max_angle of the up hint, on `cloud`.
+/// RANSAC for a plane: of any orientation, or with `up_hint_C` within max_angle of it.
 std::optional<PlaneCandidate> fit_plane(const PclCloud::Ptr& cloud, const PlaneParams& p, std::size_t min_inliers) {
   if (cloud->size() < 3) return std::nullopt;
   pcl::SACSegmentation<pcl::PointXYZ> seg;  // deterministic: PCL seeds its RNG with a constant
-  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  if (p.up_hint_C) {
+    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    seg.setAxis(p.up_hint_C->normalized());
+    seg.setEpsAngle(p.max_angle_deg * M_PI / 180.0);
+  } else {
+    seg.setModelType(pcl::SACMODEL_PLANE);
+  }
   seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setAxis(p.up_hint_C.normalized());
-  seg.setEpsAngle(p.max_angle_deg * M_PI / 180.0);
   seg.setDistanceThreshold(p.distance_threshold_m);
   seg.setMaxIterations(p.max_iterations);
   seg.setOptimizeCoefficients(true);
@@ -62,13 +67,79 @@ std::optional<PlaneCandidate> fit_plane(const PclCloud::Ptr& cloud, const PlaneP
     d = -d;
   }
   // setOptimizeCoefficients refits without the angle constraint: check it again.
-  if (std::acos(std::clamp(n.dot(p.up_hint_C.normalized()), -1.f, 1.f)) > p.max_angle_deg * M_PI / 180.0)
+  if (p.up_hint_C &&
+      std::acos(std::clamp(n.dot(p.up_hint_C->normalized()), -1.f, 1.f)) > p.max_angle_deg * M_PI / 180.0)
     return std::nullopt;
   c.plane.normal_C = n;
   c.plane.d = d;
   c.plane.inlier_count = c.inliers->indices.size();
   return c;
 }
+
+/// What the status of an object is judged against: the points at the border of an
+/// organized input (hashed on a grid of `cell`), the crop box and the range limit.
+struct StatusContext {
+  std::vector<Eigen::Vector3f> border_points;
+  float reach = 0.0075f;  ///< an object point this close to a border point is at the border
+  bool crop = false;
+  Eigen::Vector3f crop_min{0, 0, 0}, crop_max{0, 0, 0};
+  float max_range = 0;
+};
+
+StatusContext make_status_context(const Cloud& input, const SegmentationParams& params) {
+  StatusContext ctx;
+  const auto& pp = params.preprocess;
+  const float leaf = static_cast<float>(pp.voxel_leaf_m > 0 ? pp.voxel_leaf_m : 0.005);
+  ctx.reach = 1.5f * leaf;
+  if (input.organized()) {
+    const int band = 3;  // pixels
+    for (int v = 0; v < input.height; ++v)
+      for (int u = 0; u < input.width; ++u) {
+        if (u >= band && v >= band && u < input.width - band && v < input.height - band) {
+          u = input.width - band - 1;  // jump to the right band
+          continue;
+        }
+        const Eigen::Vector3f& p = input.points[static_cast<std::size_t>(v) * input.width + u];
+        if (is_finite(p)) ctx.border_points.push_back(p);
+      }
+  }
+  ctx.crop = pp.crop_box_enabled();
+  ctx.crop_min = pp.crop_min_m;
+  ctx.crop_max = pp.crop_max_m;
+  ctx.max_range = static_cast<float>(pp.max_range_m);
+  return ctx;
+}
+
+/// Hashed grid of the border points above the table (those on it do not cut an object).
+class BorderIndex {
+ public:
+  BorderIndex(const StatusContext& ctx, const Plane& plane, float min_height) : cell_(ctx.reach) {
+    for (const auto& p : ctx.border_points)
+      if (plane.signed_distance(p) > 0.5f * min_height) cells_[key(cell(p))].push_back(p);
+  }
+  bool near(const Eigen::Vector3f& p) const {
+    if (cells_.empty()) return false;
+    const Eigen::Vector3i c = cell(p);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (const auto& q : it->second)
+            if ((q - p).squaredNorm() <= cell_ * cell_) return true;
+        }
+    return false;
+  }
+
+ private:
+  Eigen::Vector3i cell(const Eigen::Vector3f& p) const { return (p / cell_).array().floor().cast<int>(); }
+  static std::int64_t key(const Eigen::Vector3i& c) {
+    return (static_cast<std::int64_t>(c.x()) * 73856093) ^ (static_cast<std::int64_t>(c.y()) * 19349663) ^
+           (static_cast<std::int64_t>(c.z()) * 83492791);
+  }
+  float cell_;
+  std::unordered_map<std::int64_t, std::vector<Eigen::Vector3f>> cells_;
+};
 
 /// Orthonormal basis (e1, e2) of the plane, for extents measured along the table.
 std::pair<Eigen::Vector3f, Eigen::Vector3f> plane_basis(const Eigen::Vector3f& n) {
@@ -140,10 +211,23 @@ struct ClusterOutcome {
   std::vector<Eigen::Vector3f> hull_C;
   std::size_t above_points = 0;
   std::size_t clusters_total = 0;
+  /// Points of clusters standing on the plane that are too big, or reach the height limit.
+  std::size_t furniture_points = 0;
+  int furniture = 0;
+  /// What stands on the plane, weighed: see segment_scene() in the header.
+  double score() const {
+    double s = -0.5 * static_cast<double>(furniture_points);
+    for (const auto& o : objects)
+      if (!o.fragment) s += (o.cut_by.empty() ? 1.0 : 0.25) * static_cast<double>(o.points_C.size());
+    return s;
+  }
+  int complete() const {
+    return static_cast<int>(std::count_if(objects.begin(), objects.end(), [](const auto& o) { return o.complete(); }));
+  }
 };
 
 ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc, const SegmentationParams& params,
-                            double tolerance_m) {
+                            double tolerance_m, const StatusContext& ctx) {
   ClusterOutcome out;
   const ClusterParams& cp = params.cluster;
   // Table hull: the largest connected part of the inliers (a strip of wall or floor at table
@@ -208,6 +292,12 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
     hull_area += 0.5 * (double(a.dot(e1)) * b.dot(e2) - double(b.dot(e1)) * a.dot(e2));
   }
   hull_area = std::abs(hull_area);
+  if (hull_area < params.plane.min_support_area_m2) {  // a cap or a face, not a support
+    out.clusters_total = 0;
+    return out;
+  }
+  const BorderIndex border(ctx, pc.plane, static_cast<float>(cp.min_height_m));
+  const float reach = ctx.reach;
   for (const auto& cl : clusters) {
     ObjectSegment obj;
     obj.points_C.reserve(cl.indices.size());
@@ -227,14 +317,38 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
     }
     // Height from the table (not from the lowest point seen: the base is cut at min_height).
     const float extent = std::max({phi.x() - plo.x(), phi.y() - plo.y(), phi.z()});
-    if (extent < cp.min_extent_m || extent > cp.max_extent_m) continue;
-    if (plo.z() > cp.min_height_m + cp.max_support_gap_m) continue;  // floats: not standing on this plane
+    // Floats: not standing on this plane. A round object lying down, seen from above, shows
+    // nothing below its widest point: half its width may be hidden.
+    const float gap =
+        std::max(static_cast<float>(cp.max_support_gap_m), 0.5f * std::min(phi.x() - plo.x(), phi.y() - plo.y()));
+    if (plo.z() > static_cast<float>(cp.min_height_m) + gap) continue;
+    const bool at_height_limit = phi.z() > static_cast<float>(cp.max_height_m) - reach;
+    if (extent > cp.max_extent_m || at_height_limit) {  // furniture: counts against the plane as a table
+      out.furniture_points += cl.indices.size();
+      ++out.furniture;
+      if (extent > cp.max_extent_m) continue;
+    }
+    if (extent < cp.min_extent_m) continue;
     // A support is larger than what it supports (rejects the cap of a can taken for a table).
     if ((phi.x() - plo.x()) * (phi.y() - plo.y()) > 0.5 * hull_area) continue;
     obj.centroid_C = (sum / static_cast<double>(cl.indices.size())).cast<float>();
     obj.bbox_min_C = lo;
     obj.bbox_max_C = hi;
     obj.height_m = phi.z();
+    obj.fragment = extent < cp.fragment_m || phi.z() < cp.fragment_height_m ||
+                   static_cast<int>(obj.points_C.size()) < 2 * cp.min_points;
+    int at_border = 0;
+    bool at_crop = false, at_range = false;
+    for (const auto& p : obj.points_C) {
+      at_border += at_border < 2 && border.near(p);
+      if (ctx.crop)
+        at_crop = at_crop || ((p - ctx.crop_min).array() < reach).any() || ((ctx.crop_max - p).array() < reach).any();
+      if (ctx.max_range > 0) at_range = at_range || p.norm() > ctx.max_range - reach;
+    }
+    if (at_border >= 2) obj.cut_by.push_back("image_border");
+    if (at_crop) obj.cut_by.push_back("crop_box");
+    if (at_range) obj.cut_by.push_back("max_range");
+    if (at_height_limit) obj.cut_by.push_back("height_limit");
     out.objects.push_back(std::move(obj));
   }
   std::stable_sort(out.objects.begin(), out.objects.end(), [](const ObjectSegment& a, const ObjectSegment& b) {
@@ -328,7 +442,11 @@ void label_input(const Cloud& input, Scene& scene, const SegmentationParams& par
 
 TargetSelector TargetSelector::parse(const std::string& text) {
   TargetSelector s;
-  if (text == "largest") return s;
+  if (text == "best") return s;
+  if (text == "largest") {
+    s.mode = Mode::kLargest;
+    return s;
+  }
   if (text == "nearest") {
     s.mode = Mode::kNearest;
     return s;
@@ -343,7 +461,8 @@ TargetSelector TargetSelector::parse(const std::string& text) {
     }
   } catch (const std::exception&) {
   }
-  throw Error(ErrorKind::kUsage, "--object expects 'largest', 'nearest' or an object id K >= 0, got '" + text + "'");
+  throw Error(ErrorKind::kUsage,
+              "--object expects 'best', 'largest', 'nearest' or an object id K >= 0, got '" + text + "'");
 }
 
 Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
@@ -359,13 +478,19 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   const std::size_t min_inliers =
       static_cast<std::size_t>(params.plane.min_inlier_fraction * static_cast<double>(cloud->size()));
 
-  // Up to three horizontal planes, largest first: the first with objects on it is the table
-  // (a floor seen past the table edge, or a shelf, may be larger but carry nothing).
+  // Candidate planes, largest first, each scored by what stands on it (see the header).
+  const bool auto_up = !params.plane.up_hint_C;
+  const bool both_senses = auto_up && !input.organized();  // an organized view sees its support's top
+  const StatusContext ctx = make_status_context(input, params);
+  struct Scored {
+    PlaneCandidate plane;
+    ClusterOutcome outcome;
+  };
+  std::vector<Scored> scored;
   PclCloud::Ptr remaining = cloud;
-  std::optional<PlaneCandidate> chosen;
-  ClusterOutcome outcome;
   std::string tried;
-  for (int attempt = 0; attempt < 3; ++attempt) {
+  const int max_planes = std::max(1, params.plane.max_candidates);
+  for (int attempt = 0; attempt < max_planes; ++attempt) {
     auto t1 = Clock::now();
     auto cand = fit_plane(remaining, params.plane, min_inliers);
     scene.times.plane_ms += ms_since(t1);
@@ -381,20 +506,25 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
           full.inliers->indices.push_back(static_cast<int>(i));
       }
     }
-    ClusterOutcome o = find_objects(cloud, full, params, tolerance);
+    for (int sense = 0; sense < (both_senses ? 2 : 1); ++sense) {
+      PlaneCandidate oriented = full;
+      if (sense == 1) {
+        oriented.plane.normal_C = -full.plane.normal_C;
+        oriented.plane.d = -full.plane.d;
+      }
+      // A camera's own view never stands on its support: a plane through the sensor is seen edge-on.
+      if (input.organized() && oriented.plane.d < 0.05f) continue;
+      ClusterOutcome o = find_objects(cloud, oriented, params, tolerance, ctx);
+      tried += (tried.empty() ? "" : "; ") + std::to_string(oriented.plane.inlier_count) + " inliers, " +
+               std::to_string(o.above_points) + " points above, " + std::to_string(o.clusters_total) + " clusters, " +
+               std::to_string(o.objects.size()) + " standing on it within the size bounds";
+      scored.push_back({std::move(oriented), std::move(o)});
+    }
     scene.times.cluster_ms += ms_since(t2);
-    tried += (tried.empty() ? "" : "; ") + std::to_string(full.plane.inlier_count) + " inliers, " +
-             std::to_string(o.above_points) + " points above, " + std::to_string(o.clusters_total) + " clusters, " +
-             std::to_string(o.objects.size()) + " standing on it within the size bounds";
-    if (!chosen) {  // keep the largest plane for the error message and fallback
-      chosen = full;
-      outcome = o;
-    }
-    if (!o.objects.empty()) {
-      chosen = full;
-      outcome = std::move(o);
+    // With an up direction, the first plane with an object seen whole on it and no
+    // furniture is the table (the old rule, and the common case): no need to look further.
+    if (!auto_up && !scored.empty() && scored.back().outcome.complete() > 0 && scored.back().outcome.furniture == 0)
       break;
-    }
     // Remove this plane's inliers and look for the next one.
     auto rest = std::make_shared<PclCloud>();
     pcl::ExtractIndices<pcl::PointXYZ> ex;
@@ -404,29 +534,115 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     ex.filter(*rest);
     remaining = rest;
   }
-  if (!chosen) {
+  if (scored.empty()) {
     std::size_t behind = 0;
     for (const auto& q : *cloud) behind += q.z < 0;
     const std::string hint =
-        2 * behind > cloud->size()
+        !auto_up && 2 * behind > cloud->size()
             ? "; most points have z < 0: this cloud is not in the camera optical frame (z forward), "
               "give the table's up direction in its frame with --up"
             : "";
-    throw Error(ErrorKind::kNoPlane,
-                "no support plane: no plane within " + std::to_string(static_cast<int>(params.plane.max_angle_deg)) +
-                    " deg of the up direction holds " +
-                    std::to_string(static_cast<int>(100 * params.plane.min_inlier_fraction)) + "% of the " +
-                    std::to_string(cloud->size()) +
-                    " filtered points (is the camera looking down at a table? see --up, --plane-angle, --max-range)" +
-                    hint);
+    const std::string where = auto_up
+                                  ? std::string("no plane")
+                                  : "no plane within " + std::to_string(static_cast<int>(params.plane.max_angle_deg)) +
+                                        " deg of the up direction";
+    throw Error(ErrorKind::kNoPlane, "no support plane: " + where + " holds " +
+                                         std::to_string(static_cast<int>(100 * params.plane.min_inlier_fraction)) +
+                                         "% of the " + std::to_string(cloud->size()) +
+                                         " filtered points (is there a table in view? see --max-range, --crop" +
+                                         (auto_up ? ", --up" : ", --up, --plane-angle") + ")" + hint);
   }
-  scene.plane = chosen->plane;
+  // The best score; a tie keeps the earlier (larger) plane.
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < scored.size(); ++k)
+    if (scored[k].outcome.score() > scored[best].outcome.score()) best = k;
+  const bool any_object = std::any_of(scored.begin(), scored.end(), [](const Scored& c) {
+    return std::any_of(c.outcome.objects.begin(), c.outcome.objects.end(), [](const auto& o) { return !o.fragment; });
+  });
+  if (scored[best].outcome.score() <= 0 && any_object) {
+    // Nothing seen whole anywhere: the plane with the most object points (not fragments).
+    auto points = [](const ClusterOutcome& o) {
+      std::size_t n = 0;
+      for (const auto& ob : o.objects) n += ob.fragment ? 0 : ob.points_C.size();
+      return n;
+    };
+    best = 0;
+    for (std::size_t k = 1; k < scored.size(); ++k)
+      if (points(scored[k].outcome) > points(scored[best].outcome)) best = k;
+  }
+  for (std::size_t k = 0; k < scored.size(); ++k) {
+    const std::size_t i = k == 0 ? best : (k <= best ? k - 1 : k);
+    const auto& o = scored[i].outcome;
+    Scene::Candidate c;
+    c.plane = scored[i].plane.plane;
+    c.score = o.score();
+    c.complete = o.complete();
+    c.cut = static_cast<int>(o.objects.size()) - c.complete;
+    c.furniture = o.furniture;
+    scene.candidates.push_back(c);
+  }
+  const PlaneCandidate& chosen = scored[best].plane;
+  ClusterOutcome& outcome = scored[best].outcome;
+  scene.plane = chosen.plane;
   scene.table_hull_C = outcome.hull_C;
+  // Nothing stands on any plane. Without an up direction a wall is as much a plane as an
+  // empty table: the largest plane facing a level camera's up (within 75 deg of -y) is taken
+  // for a table (no object on it), anything else for no support plane at all.
+  if (auto_up &&
+      std::none_of(scored.begin(), scored.end(), [](const Scored& c) { return !c.outcome.objects.empty(); }) &&
+      scored[0].plane.plane.normal_C.dot(Eigen::Vector3f(0, -1, 0)) < std::cos(75 * M_PI / 180))
+    throw Error(ErrorKind::kNoPlane, "no support plane: no object stands on any of the " +
+                                         std::to_string(scored.size()) + " planes found (" + tried +
+                                         "); is there a table in view? see --up, --crop, --max-range, --no-table");
   if (outcome.objects.empty())
     throw Error(ErrorKind::kNoObject, "a support plane was found but no object on it (" + tried + "; size bounds " +
                                           std::to_string(params.cluster.min_extent_m) + ".." +
                                           std::to_string(params.cluster.max_extent_m) + " m, at least " +
                                           std::to_string(params.cluster.min_points) + " points)");
+  {  // The one line that says which plane was taken and why, and the doubts about it.
+    const Eigen::Vector3f& n = scene.plane.normal_C;
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "support plane: normal (%.3f, %.3f, %.3f), %.3f m from the origin, %zu inliers; %zu object(s) on "
+                  "it, %d seen whole%s; best of %zu candidate(s)%s",
+                  n.x(), n.y(), n.z(), scene.plane.d, scene.plane.inlier_count, outcome.objects.size(),
+                  outcome.complete(),
+                  outcome.furniture ? (", " + std::to_string(outcome.furniture) + " furniture").c_str() : "",
+                  scored.size(), auto_up ? " (no up direction given)" : " (within --plane-angle of --up)");
+    scene.plane_report = line;
+    if (outcome.complete() == 0)
+      scene.warnings.push_back(
+          "support plane doubtful: no object on any candidate plane is seen whole (cut by the "
+          "image border, the crop box or a limit, or a fragment); check segments.json and the "
+          "overlay, give --up or --crop");
+    if (scene.candidates.size() > 1) {
+      const Scene::Candidate& a = scene.candidates[0];
+      for (std::size_t k = 1; k < scene.candidates.size(); ++k) {
+        const Scene::Candidate& c = scene.candidates[k];
+        const bool same = c.plane.normal_C.dot(a.plane.normal_C) > std::cos(10 * M_PI / 180) &&
+                          std::abs(c.plane.d - a.plane.d) < 0.03f;
+        if (!same && a.score > 0 && c.score >= 0.5 * a.score && c.complete > 0) {
+          std::snprintf(line, sizeof line,
+                        "support plane doubtful: another plane, normal (%.3f, %.3f, %.3f) at %.3f m, carries %d "
+                        "object(s) seen whole (score %.0f against %.0f); give --up to choose",
+                        c.plane.normal_C.x(), c.plane.normal_C.y(), c.plane.normal_C.z(), c.plane.d, c.complete,
+                        c.score, a.score);
+          scene.warnings.push_back(line);
+          break;
+        }
+      }
+    }
+    if (params.plane.up_hint_C) {
+      const double angle = std::acos(std::clamp(n.dot(params.plane.up_hint_C->normalized()), -1.f, 1.f)) * 180.0 / M_PI;
+      if (angle > params.plane.max_angle_deg - 3.0) {
+        std::snprintf(line, sizeof line,
+                      "support plane doubtful: its normal is %.1f deg from --up, at the --plane-angle limit of %.0f "
+                      "deg (a plane cut at an angle through the scene?)",
+                      angle, params.plane.max_angle_deg);
+        scene.warnings.push_back(line);
+      }
+    }
+  }
   scene.objects = std::move(outcome.objects);
 
   auto t3 = Clock::now();
@@ -441,24 +657,71 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   return scene;
 }
 
-int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& sel) {
+namespace {
+
+/// "object 1 (complete, 412 px away), object 0 (cut, 530 px away)": the objects nearest a
+/// pixel, by their labelled pixels' centroid.
+std::string nearest_objects(const Scene& scene, const Cloud& input, int u0, int v0) {
+  std::vector<Eigen::Vector3d> acc(scene.objects.size(), Eigen::Vector3d::Zero());
+  for (int v = 0; v < input.height; ++v)
+    for (int u = 0; u < input.width; ++u) {
+      const auto l = scene.labels[static_cast<std::size_t>(v) * input.width + u];
+      if (l >= 2 && l - 2 < static_cast<int>(acc.size())) acc[l - 2] += Eigen::Vector3d(u, v, 1);
+    }
+  std::vector<std::pair<double, int>> by_distance;
+  for (std::size_t k = 0; k < acc.size(); ++k)
+    if (acc[k].z() > 0)
+      by_distance.emplace_back((acc[k].head<2>() / acc[k].z() - Eigen::Vector2d(u0, v0)).norm(), static_cast<int>(k));
+  std::sort(by_distance.begin(), by_distance.end());
+  std::string out;
+  for (std::size_t k = 0; k < by_distance.size() && k < 3; ++k) {
+    const auto& o = scene.objects[static_cast<std::size_t>(by_distance[k].second)];
+    out += (k ? ", " : "") + std::string("object ") + std::to_string(o.id) + " (" + o.status() + ", centre " +
+           std::to_string(static_cast<int>(std::lround(by_distance[k].first))) + " px away)";
+  }
+  return out.empty() ? "no object has pixels in this image" : "nearest: " + out;
+}
+
+std::string describe(const ObjectSegment& o) {
+  std::string why;
+  for (const auto& c : o.cut_by) why += (why.empty() ? "" : ", ") + c;
+  return "object " + std::to_string(o.id) + " (" + std::to_string(o.points_C.size()) + " points) is " +
+         (o.fragment ? std::string("a fragment (largest side under the fragment size)") : "cut by " + why);
+}
+
+}  // namespace
+
+int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& sel,
+                  std::vector<std::string>* warnings) {
   using Mode = TargetSelector::Mode;
   if (scene.objects.empty()) throw Error(ErrorKind::kNoObject, "no object to choose from");
+  auto doubt = [&](int id, const std::string& why) {
+    const auto& o = scene.objects[static_cast<std::size_t>(id)];
+    if (warnings && !o.complete()) warnings->push_back("target doubtful: " + describe(o) + why);
+    return id;
+  };
   switch (sel.mode) {
+    case Mode::kBest: {
+      for (const auto& o : scene.objects)  // sorted by size
+        if (o.complete()) return o.id;
+      for (const auto& o : scene.objects)
+        if (!o.fragment) return doubt(o.id, "; no object is seen whole, so the largest was taken");
+      return doubt(0, "; every object is a fragment");
+    }
     case Mode::kLargest:
-      return 0;  // objects are sorted by size
+      return doubt(0, "");  // objects are sorted by size
     case Mode::kNearest: {
       int best = 0;
       for (const auto& o : scene.objects)
         if (o.centroid_C.norm() < scene.objects[static_cast<std::size_t>(best)].centroid_C.norm()) best = o.id;
-      return best;
+      return doubt(best, "");
     }
     case Mode::kIndex:
       if (sel.index < 0 || sel.index >= static_cast<int>(scene.objects.size()))
         throw Error(ErrorKind::kUsage, "--object " + std::to_string(sel.index) + ": only " +
                                            std::to_string(scene.objects.size()) + " object(s) found (ids 0.." +
                                            std::to_string(scene.objects.size() - 1) + ")");
-      return sel.index;
+      return doubt(sel.index, "");
     case Mode::kPixel: {
       if (!input.organized())
         throw Error(ErrorKind::kUsage, "--object-pixel needs an organized cloud or a depth image");
@@ -480,10 +743,15 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
             best = l - 2;
           }
         }
-      if (best < 0)
-        throw Error(ErrorKind::kUsage, "--object-pixel " + std::to_string(sel.pixel_u) + "," +
-                                           std::to_string(sel.pixel_v) + ": no object within 10 px of that pixel");
-      return best;
+      if (best < 0) {
+        const auto l = scene.labels[static_cast<std::size_t>(sel.pixel_v) * input.width + sel.pixel_u];
+        throw Error(ErrorKind::kUsage,
+                    "--object-pixel " + std::to_string(sel.pixel_u) + "," + std::to_string(sel.pixel_v) +
+                        ": no object within 10 px of that pixel (it is " +
+                        (l == 1 ? "on the table" : "neither table nor object: background, or missing depth") + "); " +
+                        nearest_objects(scene, input, sel.pixel_u, sel.pixel_v));
+      }
+      return doubt(best, "");
     }
   }
   return 0;

@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/random.hpp"
 #include "meshing.hpp"
 
 namespace graspga {
@@ -442,7 +443,8 @@ std::vector<Eigen::Vector3f> ObjectModel::points_O() const {
   return out;
 }
 
-ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, const ReconstructionParams& prm) {
+ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, const ReconstructionParams& prm,
+                               const FreeSpace* free_space) {
   if (seg.points_C.size() < 4)
     throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + " has " +
                                           std::to_string(seg.points_C.size()) + " points: too few to model");
@@ -457,6 +459,24 @@ ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, con
   m.table_normal_C = plane.normal_C;
   m.table_d = plane.d;
   if (prm.completion == CompletionMethod::kMirror) m.mirror_shift_m = complete_by_mirror(m, prm);
+  if (free_space) {
+    m.free_space = free_space->why();
+    if (free_space->known()) {
+      const float tol = static_cast<float>(prm.carve_tolerance_m);
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < m.points_C.size(); ++i) {
+        if (!m.observed[i] && free_space->seen_through(m.points_C[i], tol)) continue;
+        m.points_C[kept] = m.points_C[i];
+        m.normals_C[kept] = m.normals_C[i];
+        m.observed[kept] = m.observed[i];
+        ++kept;
+      }
+      m.carved_count = m.points_C.size() - kept;
+      m.points_C.resize(kept);
+      m.normals_C.resize(kept);
+      m.observed.resize(kept);
+    }
+  }
   compute_frame(m);
   if (prm.mesh == MeshMethod::kHeightField) {
     TriangleMesh hull = detail::mesh_points(m.points_C, m.normals_C, MeshMethod::kConvexHull, prm, nullptr);
@@ -472,6 +492,122 @@ ObjectModel build_object_model(const ObjectSegment& seg, const Plane& plane, con
     throw Error(ErrorKind::kNoObject, "object " + std::to_string(seg.id) + ": cannot build a " + to_string(prm.mesh) +
                                           " mesh (points degenerate: on a line or a plane?)");
   return m;
+}
+
+namespace {
+
+/// O for an object without a table: the input's axes, origin at the bottom centre of the box.
+void frame_without_table(ObjectModel& m) {
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo, c = Eigen::Vector3f::Zero();
+  for (const auto& p : m.points_C) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    c += p;
+  }
+  c /= static_cast<float>(m.points_C.size());
+  m.has_table = false;
+  m.X_CO = Eigen::Isometry3f::Identity();
+  m.X_CO.translation() = Eigen::Vector3f(0.5f * (lo.x() + hi.x()), 0.5f * (lo.y() + hi.y()), lo.z());
+  m.extent_O = hi - lo;
+  float r = 0;
+  for (const auto& p : m.points_C) r = std::max(r, (p - c).norm());
+  m.radius_m = r;
+  // A plane well below the object stands for "no table" where a plane is needed (pictures).
+  m.table_normal_C = Eigen::Vector3f::UnitZ();
+  m.table_d = -(lo.z() - 1.0f);
+}
+
+}  // namespace
+
+ObjectModel build_object_alone(const std::vector<Eigen::Vector3f>& points_C, const ReconstructionParams& prm) {
+  if (points_C.size() < 4)
+    throw Error(ErrorKind::kNoObject,
+                "the object has " + std::to_string(points_C.size()) + " points: too few to model");
+  ObjectModel m;
+  m.points_C = points_C;
+  Eigen::Vector3f c = Eigen::Vector3f::Zero();
+  for (const auto& p : points_C) c += p;
+  c /= static_cast<float>(points_C.size());
+  for (const auto& p : points_C) {
+    const Eigen::Vector3f d = p - c;
+    m.normals_C.push_back(d.norm() > 1e-9f ? Eigen::Vector3f(d.normalized()) : Eigen::Vector3f::UnitZ());
+  }
+  m.observed.assign(points_C.size(), 1);
+  frame_without_table(m);
+  const MeshMethod method = prm.mesh == MeshMethod::kHeightField ? MeshMethod::kConvexHull : prm.mesh;
+  m.mesh_C = detail::mesh_points(m.points_C, m.normals_C, method, prm, nullptr);
+  if (m.mesh_C.empty())
+    throw Error(ErrorKind::kNoObject, "cannot build a " + std::string(to_string(method)) +
+                                          " mesh of the object (points degenerate: on a line or a plane?)");
+  return m;
+}
+
+ObjectModel build_mesh_model(const TriangleMesh& mesh, std::size_t samples, std::uint64_t seed) {
+  double area = 0;
+  std::vector<double> cumulative;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3f& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    area += 0.5 * static_cast<double>((mesh.vertices[static_cast<std::size_t>(t[1])] - a)
+                                          .cross(mesh.vertices[static_cast<std::size_t>(t[2])] - a)
+                                          .norm());
+    cumulative.push_back(area);
+  }
+  if (mesh.triangles.empty() || !(area > 1e-10))
+    throw Error(ErrorKind::kBadInput, "the mesh has no triangle of non-zero area");
+  ObjectModel m;
+  m.mesh_C = mesh;
+  m.mesh_C.vertex_colors.clear();
+  Rng rng(seed);
+  for (std::size_t i = 0; i < samples; ++i) {
+    const double x = uniform01(rng) * area;
+    const std::size_t k =
+        static_cast<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), x) - cumulative.begin());
+    const auto& t = mesh.triangles[std::min(k, mesh.triangles.size() - 1)];
+    const Eigen::Vector3f& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3f& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3f& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3f n = (b - a).cross(c - a);
+    if (n.norm() < 1e-12f) continue;
+    double u = uniform01(rng), v = uniform01(rng);
+    if (u + v > 1) {
+      u = 1 - u;
+      v = 1 - v;
+    }
+    m.points_C.push_back(a + static_cast<float>(u) * (b - a) + static_cast<float>(v) * (c - a));
+    m.normals_C.push_back(n.normalized());
+  }
+  m.observed.assign(m.points_C.size(), 1);
+  frame_without_table(m);
+  // The mesh's own orientation may be inward (clockwise faces): outward is the sense that
+  // gives a positive volume.
+  if (m.mesh_C.signed_volume() < 0) {
+    for (auto& t : m.mesh_C.triangles) std::swap(t[1], t[2]);
+    for (auto& n : m.normals_C) n = -n;
+  }
+  m.free_space = "a mesh: every point is known";
+  return m;
+}
+
+ObjectModel build_target_model(const Perceived& p, int id, const ReconstructionParams& params) {
+  const ObjectSegment& seg = p.scene.objects.at(static_cast<std::size_t>(id));
+  if (p.input.kind == InputKind::kMesh) return build_mesh_model(p.input.mesh);
+  if (!p.scene.has_table) return build_object_alone(seg.points_C, params);
+  return build_object_model(seg, p.scene.plane, params, &p.free_space);
+}
+
+std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O) {
+  const Eigen::Isometry3d X_OC = model.X_CO.cast<double>().inverse();
+  std::vector<Eigen::Vector3d> seen;
+  for (std::size_t i = 0; i < model.points_C.size(); ++i)
+    if (model.observed[i]) seen.push_back(X_OC * model.points_C[i].cast<double>());
+  std::vector<double> out;
+  out.reserve(p_O.size());
+  for (const auto& p : p_O) {  // a few contacts against a few thousand points: brute force
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& q : seen) best = std::min(best, (q - p).squaredNorm());
+    out.push_back(std::sqrt(best));
+  }
+  return out;
 }
 
 MeshMethod parse_mesh_method(const std::string& s) {

@@ -111,8 +111,12 @@ TEST(Segmentation, FailuresHaveDistinctCodes) {
   // An empty table: a plane with nothing on it.
   const auto g = test::generate({}, {}, 2);
   try {
-    segment_scene(g.cloud, {});
-    ADD_FAILURE();
+    const Scene s = segment_scene(g.cloud, {});
+    std::string found;
+    for (const auto& o : s.objects)
+      found += " [" + std::to_string(o.points_C.size()) + " points, " + std::to_string(o.height_m) + " m tall at " +
+               std::to_string(o.centroid_C.z()) + " m, " + o.status() + "]";
+    ADD_FAILURE() << s.plane_report << found;
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kNoObject) << e.what();
   }

@@ -8,7 +8,7 @@ namespace graspga {
 
 namespace {
 
-constexpr double kTouchM = 0.001;  // closing stops this close to the object or the table
+constexpr double kTouchM = 0.001;         // closing stops this close to the object or the table
 constexpr double kCloseStepRad = 0.01;    // a revolute DOF closes in steps of this
 constexpr double kCloseStepM = 0.0005;    // a prismatic DOF closes in steps of this
 constexpr double kApproachStepM = 0.001;  // the guarded approach moves in steps of this
@@ -62,6 +62,7 @@ class TouchTest {
     const auto li = static_cast<std::size_t>(l);
     const Link& link = ev_.hand().links[li];
     for (const auto& s : link.shapes) {  // the table: exact lowest point
+      if (!ev_.object().has_table) break;
       const double z = shape_lowest_z(s, st.X_OL[li] * s.X_LS);
       if (z < std::min(ev_.params().collision_clearance_m, kTouchM)) return true;
     }
@@ -278,7 +279,7 @@ Standoff make_standoff(const Evaluator& ev, const Eigen::Isometry3d& X_OB, const
   // Back along the approach direction, but never down towards the table (the table is known
   // far better than the object's hidden side, so it keeps the search's clearance).
   Eigen::Vector3d back = -approach_direction_O(hand, X_OB);
-  if (back.z() < 0) back.z() = 0;
+  if (back.z() < 0 && ev.object().has_table) back.z() = 0;
   if (back.norm() < 1e-6) back = Eigen::Vector3d::UnitZ();
   back.normalize();
   const double table_clearance = ev.params().collision_clearance_m;

@@ -77,6 +77,7 @@ Evaluation Evaluator::collision(EvalWorkspace& ws, double clearance_m, double ta
     bool hit = false;
     // Table (z <= 0 in O): exact, per shape.
     for (const auto& s : link.shapes) {
+      if (!object_.has_table) break;
       const double z = shape_lowest_z(s, X_OL * s.X_LS);
       if (z < table_clearance_m) {
         hit = true;

@@ -13,17 +13,19 @@ QualityParams quality_params(const ProblemParams& p) {
 
 }  // namespace
 
-SearchSpace make_search_space(SpaceKind kind, const HandModel& hand, const Eigen::Vector3d& extent_O_m) {
-  return kind == SpaceKind::kAuto ? SearchSpace::scaled_to_object(hand, extent_O_m) : SearchSpace::paper(hand);
+SearchSpace make_search_space(SpaceKind kind, const HandModel& hand, const Eigen::Vector3d& extent_O_m,
+                              bool has_table) {
+  return kind == SpaceKind::kAuto ? SearchSpace::scaled_to_object(hand, extent_O_m, has_table)
+                                  : SearchSpace::paper(hand);
 }
 
 GraspProblem::GraspProblem(HandModel hand, ObjectGeometry object, const ProblemParams& params)
     : params_(params),
       hand_(std::move(hand)),
       object_(std::move(object)),
-      space_(make_search_space(params.space, hand_, object_.extent_O_m)),
+      space_(make_search_space(params.space, hand_, object_.extent_O_m, object_.has_table)),
       evaluator_(hand_, object_, space_, quality_params(params)),
-      fcl_(hand_, object_.mesh_O) {}
+      fcl_(hand_, object_.mesh_O, object_.has_table) {}
 
 GraspProblem::GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params)
     : GraspProblem(std::move(hand), make_object_geometry(model), params) {}

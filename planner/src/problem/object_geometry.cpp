@@ -30,6 +30,7 @@ ObjectGeometry make_object_geometry(const ObjectModel& m, const ObjectGeometryPa
   mesh.transform(X_OC);
   ObjectGeometry g = make_object_geometry(m.points_O(), mesh, p);
   g.extent_O_m = m.extent_O.cast<double>();
+  g.has_table = m.has_table;
   return g;
 }
 

@@ -36,11 +36,11 @@ SearchSpace SearchSpace::paper(const HandModel& hand) {
   return s;
 }
 
-SearchSpace SearchSpace::scaled_to_object(const HandModel& hand, const Eigen::Vector3d& extent) {
+SearchSpace SearchSpace::scaled_to_object(const HandModel& hand, const Eigen::Vector3d& extent, bool has_table) {
   const double reach_mm = 1000 * hand_reach_m(hand) + 10;
   SearchSpace s;
-  s.bounds_ =
-      pose_bounds(hand, 500 * extent.x() + reach_mm, 500 * extent.y() + reach_mm, 0.0, 1000 * extent.z() + reach_mm);
+  s.bounds_ = pose_bounds(hand, 500 * extent.x() + reach_mm, 500 * extent.y() + reach_mm, has_table ? 0.0 : -reach_mm,
+                          1000 * extent.z() + reach_mm);
   return s;
 }
 

@@ -45,6 +45,13 @@ void save_ply(const std::string& path, const TriangleMesh& mesh);
 /// normal indices are ignored). @throws Error(kBadInput) naming the file and line.
 TriangleMesh load_obj(const std::string& path);
 
+/// Reads a mesh by extension: .obj, .stl (binary or ASCII; vertices welded) or .ply (ASCII
+/// or binary with a face element). Polygons are fanned into triangles. Counts are checked
+/// against the file size before allocating. @throws Error(kBadInput) naming the file.
+TriangleMesh load_mesh(const std::string& path);
+/// True when `path` is a PLY file whose header declares faces (a mesh, not a cloud).
+bool ply_has_faces(const std::string& path);
+
 /// `n` points on the surface, area-weighted, from a seeded generator.
 std::vector<Eigen::Vector3f> sample_surface(const TriangleMesh& mesh, std::size_t n, std::uint64_t seed);
 

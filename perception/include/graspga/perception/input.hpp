@@ -5,13 +5,14 @@
 #include <optional>
 #include <string>
 
+#include "graspga/core/mesh.hpp"
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
 
 struct InputSpec {
-  std::string path;                            ///< .pcd, .ply, or a depth image (.png .tif .tiff .exr)
+  std::string path;                            ///< .pcd, .ply, .obj, .stl, or a depth image (.png .tif .tiff .exr)
   std::string intrinsics_path;                 ///< ROS camera_info or OpenCV YAML; for depth images
   std::optional<CameraIntrinsics> intrinsics;  ///< from --fx --fy --cx --cy; wins over the file
   std::string rgb_path;                        ///< optional colour image, same size as the depth image
@@ -25,6 +26,8 @@ struct LoadedInput {
   /// absent for unorganized clouds.
   std::optional<CameraIntrinsics> intrinsics;
   RgbImage rgb;  ///< the colour image, or the organized cloud's colours; empty if none
+  /// kMesh: the object model as read (its own frame, metres); `cloud` holds its vertices.
+  TriangleMesh mesh;
 };
 
 /// @throws Error(kBadInput) for unreadable/malformed files, missing intrinsics for a depth

@@ -13,9 +13,11 @@
 
 namespace graspga {
 
-enum class InputKind { kPcd, kPly, kDepthImage };
+/// kMesh: an object model (.obj, .stl, or a .ply with faces), planned on directly.
+enum class InputKind { kPcd, kPly, kDepthImage, kMesh };
 
-/// By extension: .pcd, .ply, or an image (.png .tif .tiff .exr). @throws Error(kBadInput).
+/// By extension: .pcd, .ply (a cloud, or a mesh when its header has faces), .obj or .stl,
+/// or an image (.png .tif .tiff .exr). @throws Error(kBadInput).
 InputKind input_kind(const std::string& path);
 
 /// Loads a PCD (ascii, binary, binary_compressed) or PLY cloud. Keeps the organization,

@@ -3,6 +3,7 @@
 /// Perception as one call: an input (a cloud, or a depth image with its intrinsics) loaded,
 /// the table found, the objects segmented and the target chosen. What `segment`, `plan` and
 /// the Python module all start with.
+#include "graspga/perception/free_space.hpp"
 #include "graspga/perception/input.hpp"
 #include "graspga/perception/segmentation.hpp"
 
@@ -17,12 +18,20 @@ InputSpec with_companion_files(InputSpec spec);
 struct Perceived {
   LoadedInput input;
   Scene scene;
-  int target = 0;  ///< the chosen object's id in scene.objects
+  int target = 0;  ///< the chosen object's id in scene.objects; -1 when the selector matched none
+  /// Why no target was chosen (with target == -1): the selector's error, naming the nearest
+  /// objects. The scene is still whole, so that a command can write it for the user to see.
+  std::string target_error;
+  /// What the input's view saw empty, for carving completions (build_object_model).
+  FreeSpace free_space;
+  /// The scene's doubts and the target's, one line each.
+  std::vector<std::string> warnings;
   double load_ms = 0, segment_ms = 0;
 };
 
-/// Loads `input`, segments it and chooses the target.
-/// @throws Error(kBadInput, kEmptyCloud, kNoPlane, kNoObject, kUsage for a bad selector).
+/// Loads `input`, segments it and chooses the target (a selector that matches no object
+/// leaves target -1 and says why in target_error).
+/// @throws Error(kBadInput, kEmptyCloud, kNoPlane, kNoObject).
 Perceived perceive(const InputSpec& input, const SegmentationParams& params, const TargetSelector& target);
 
 }  // namespace graspga

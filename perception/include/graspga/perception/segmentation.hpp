@@ -17,18 +17,22 @@ namespace graspga {
 struct PlaneParams {
   /// RANSAC inlier distance to the plane.
   double distance_threshold_m = 0.008;
-  /// The expected "up" direction in the camera frame. A camera looking down at a table has
-  /// the table normal near -y (optical frame: y points down in the image); the angle between
-  /// them is the camera's downward pitch. Give gravity here when it is known (IMU, TF).
-  Eigen::Vector3f up_hint_C{0.f, -1.f, 0.f};
-  /// The plane normal must lie within this angle of `up_hint_C`: rejects a wall seen
-  /// straight on, and walls seen obliquely are rejected by the support test (objects must
-  /// stand on the plane, ClusterParams::max_support_gap_m). 75 deg admits cameras pitched
-  /// down by up to 75 deg.
+  /// The table's up direction in the input frame, when it is known (gravity from an IMU or
+  /// TF, or `--up`). Without it (the default) the support plane is found whatever the
+  /// camera's orientation (tilted, straight down, a world-frame scan): planes of any
+  /// orientation are candidates, each scored by the objects of graspable size standing on it
+  /// (see segment_scene()). With it, candidates are limited to `max_angle_deg` from it.
+  std::optional<Eigen::Vector3f> up_hint_C;
+  /// With `up_hint_C`: the plane normal must lie within this angle of it.
   double max_angle_deg = 75.0;
   int max_iterations = 500;
-  /// A plane needs at least this fraction of the filtered points to count as the table.
+  /// A plane needs at least this fraction of the filtered points to be a candidate.
   double min_inlier_fraction = 0.05;
+  /// A support's outline (the convex hull of its inliers) covers at least this area: the
+  /// flat cap of a can or a box's face is not a table.
+  double min_support_area_m2 = 0.02;
+  /// Planes tried, largest first (each found among the points the previous ones left).
+  int max_candidates = 4;
 };
 
 struct ClusterParams {
@@ -47,15 +51,22 @@ struct ClusterParams {
   double max_support_gap_m = 0.03;
   /// Radius of the normal-estimation neighbourhood; <= 0 means 3 x the voxel leaf.
   double normal_radius_m = 0.0;
+  /// An object whose largest side is under `fragment_m`, or that stands less than
+  /// `fragment_height_m` high (a mark, a sheet, a bump of the surface), or that has fewer
+  /// than 2 x `min_points` points, is a fragment: kept, never the default target.
+  double fragment_m = 0.03;
+  double fragment_height_m = 0.015;
 };
 
 /// How the target object is chosen among the clusters.
 struct TargetSelector {
-  enum class Mode { kLargest, kNearest, kIndex, kPixel };
-  Mode mode = Mode::kLargest;
+  /// kBest (the default): the largest object seen whole (ObjectSegment::complete()); where
+  /// none is, the largest that is not a fragment, with a warning.
+  enum class Mode { kBest, kLargest, kNearest, kIndex, kPixel };
+  Mode mode = Mode::kBest;
   int index = 0;                 ///< with kIndex: the object id (0-based, as in segments.json)
   int pixel_u = 0, pixel_v = 0;  ///< with kPixel: a pixel of an organized input
-  /// Parses "largest", "nearest" or an integer K. @throws Error(kUsage).
+  /// Parses "best", "largest", "nearest" or an integer K. @throws Error(kUsage).
   static TargetSelector parse(const std::string& text);
 };
 
@@ -63,9 +74,14 @@ struct SegmentationParams {
   PreprocessParams preprocess;
   PlaneParams plane;
   ClusterParams cluster;
+  /// The input is one object alone (no table): perceive() takes the filtered cloud as it.
+  /// perceive() also does so, with a warning, when no support plane carries an object and
+  /// the whole cloud is of object size (at most ClusterParams::max_extent_m).
+  bool no_table = false;
 };
 
-/// A plane n . p + d = 0 with unit normal n oriented towards the camera origin (d > 0).
+/// A plane n . p + d = 0 with unit normal n pointing up, to the side the objects stand on
+/// (towards the camera origin, d > 0, for a camera's own view).
 struct Plane {
   Eigen::Vector3f normal_C{0, 0, 0};
   float d = 0;
@@ -82,6 +98,16 @@ struct ObjectSegment {
   Eigen::Vector3f bbox_min_C{0, 0, 0}, bbox_max_C{0, 0, 0};  ///< axis-aligned, camera frame
   float height_m = 0;                                        ///< highest point above the table
   std::size_t input_point_count = 0;                         ///< input points labelled with this object
+  /// What may hide part of the object: "image_border" (its pixels reach the edge of an
+  /// organized input), "crop_box", "max_range", "height_limit" (it reaches
+  /// ClusterParams::max_height_m: furniture, a shelf). Empty: seen whole as far as the
+  /// segmentation can tell (the far side is never seen from one view).
+  std::vector<std::string> cut_by;
+  /// Smaller than anything a hand can grasp (largest side under ClusterParams::fragment_m).
+  bool fragment = false;
+  bool complete() const { return cut_by.empty() && !fragment; }
+  /// "complete", "cut" or "fragment".
+  const char* status() const { return fragment ? "fragment" : cut_by.empty() ? "complete" : "cut"; }
 };
 
 struct StageTimes {
@@ -94,19 +120,44 @@ struct Scene {
   /// The table's outline: convex hull of the plane inliers, on the plane, in order.
   std::vector<Eigen::Vector3f> table_hull_C;
   std::vector<ObjectSegment> objects;
+  /// False for an object alone (an object-only cloud, a mesh): `plane` is then unset.
+  bool has_table = true;
   /// One label per input point: 0 nothing, 1 table, 2 + k object k.
   std::vector<std::uint16_t> labels;
   std::size_t filtered_point_count = 0;
+  /// Which plane was taken and why, on one line (normal, distance, inliers, objects on it).
+  std::string plane_report;
+  /// The candidate planes with their scores (see segment_scene()), the chosen one first.
+  struct Candidate {
+    Plane plane;
+    double score = 0;
+    int complete = 0, cut = 0, furniture = 0;
+  };
+  std::vector<Candidate> candidates;
+  /// Doubts about the plane (a plane at the angle limit, two planes equally plausible, no
+  /// object seen whole on any): one line each, also printed by the commands.
+  std::vector<std::string> warnings;
   StageTimes times;
 };
 
-/// Segments a table-top scene. Input in the camera optical frame.
+/// Segments a table-top scene. Input in the camera optical frame (or any frame whose
+/// origin is the sensor; a world-frame scan works without `up_hint_C` too).
+///
+/// The support plane: up to `max_candidates` planes, largest first, each in both senses
+/// for an unorganized cloud (only the camera's side for an organized one, which sees the
+/// top of its support). Each is scored by what stands on it: the points of objects seen
+/// whole, a quarter of those of cut objects, minus half of those of furniture (clusters
+/// too big, or reaching the height limit: a floor carries table legs and chairs). The best
+/// score wins; a tie keeps the larger plane.
 /// @throws Error(kEmptyCloud) if filtering leaves no point, Error(kNoPlane) if no plane
 /// meets the constraints, Error(kNoObject) if no cluster above the plane passes the bounds.
 Scene segment_scene(const Cloud& input, const SegmentationParams& params);
 
 /// The id of the target object. `input` is the cloud given to segment_scene (needed for
-/// kPixel). @throws Error(kUsage) for an id out of range or a pixel on no object.
-int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& selector);
+/// kPixel). Doubts (a target cut or a fragment) are appended to `warnings`.
+/// @throws Error(kUsage) for an id out of range or a pixel on no object; the message names
+/// the nearest objects.
+int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& selector,
+                  std::vector<std::string>* warnings = nullptr);
 
 }  // namespace graspga

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "graspga/perception/free_space.hpp"
+#include "graspga/perception/perceive.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/core/mesh.hpp"
 
@@ -47,6 +49,9 @@ struct ReconstructionParams {
   /// the axis goes through their centre (if the mirrored points pass the 3% test there);
   /// otherwise the search above.
   bool mirror_round_fit = true;
+  /// Free-space carving: an inferred point that the sensor saw through by more than this
+  /// (a surface measured this far behind it along its ray) is removed (FreeSpace).
+  double carve_tolerance_m = 0.01;
   /// Inferred points closer than this to an observed point are dropped as redundant.
   double inferred_min_spacing_m = 0.004;
   /// Poisson octree depth.
@@ -73,17 +78,49 @@ struct ObjectModel {
   Eigen::Isometry3f X_CO = Eigen::Isometry3f::Identity();
   Eigen::Vector3f extent_O{0, 0, 0};  ///< box size along O's axes, metres
   float radius_m = 0;                 ///< largest distance from the points' centroid to a point
+  /// False for an object seen alone (no support plane): O is then the input frame's axes with
+  /// its origin at the bottom centre of the points' box, and there is no table to avoid.
+  bool has_table = true;
   Eigen::Vector3f table_normal_C{0, 0, 0};
-  float table_d = 0;          ///< table plane: table_normal_C . p + table_d = 0
-  double mirror_shift_m = 0;  ///< where the completion put its axis (0 without completion)
+  float table_d = 0;                    ///< table plane: table_normal_C . p + table_d = 0
+  double mirror_shift_m = 0;            ///< where the completion put its axis (0 without completion)
+  std::size_t carved_count = 0;         ///< inferred points removed: the sensor saw through them
+  std::string free_space = "not used";  ///< FreeSpace::why() of the carving
   std::size_t observed_count() const;
   /// Points and normals expressed in O.
   std::vector<Eigen::Vector3f> points_O() const;
 };
 
-/// Builds the model. @throws Error(kNoObject) when the segment has fewer than 4 points or
-/// the mesh cannot be built (all points on a line or a plane).
-ObjectModel build_object_model(const ObjectSegment& segment, const Plane& plane, const ReconstructionParams& params);
+/// Builds the model. With `free_space` (what the input's view saw empty), inferred points
+/// that contradict the observation are carved away before meshing: a completion never puts
+/// material where the camera saw through.
+/// @throws Error(kNoObject) when the segment has fewer than 4 points or the mesh cannot be
+/// built (all points on a line or a plane).
+ObjectModel build_object_model(const ObjectSegment& segment, const Plane& plane, const ReconstructionParams& params,
+                               const FreeSpace* free_space = nullptr);
+
+/// The model of an object seen alone (an object-only cloud: no table under it). Observed
+/// points only (no completion: the unseen side is unknown), normals pointing away from the
+/// points' centroid, O = the input frame's axes with its origin at the bottom centre of the
+/// points' box, no table. @throws Error(kNoObject) as build_object_model().
+ObjectModel build_object_alone(const std::vector<Eigen::Vector3f>& points_C, const ReconstructionParams& params);
+
+/// The model of a given mesh (a CAD or scanned model, in its own frame, metres): the mesh
+/// itself for collision, about `samples` area-weighted surface points with their face
+/// normals for Q (every point counts as observed), O = the mesh frame's axes with its origin
+/// at the bottom centre of its box, no table. @throws Error(kBadInput) for an empty or
+/// degenerate mesh.
+ObjectModel build_mesh_model(const TriangleMesh& mesh_C, std::size_t samples = 6000, std::uint64_t seed = 1);
+
+/// The model of object `id` of what perceive() returned, by its kind: a mesh input as given
+/// (build_mesh_model), an object alone (build_object_alone), or an object on a table
+/// (build_object_model, carved by the input's free space).
+ObjectModel build_target_model(const Perceived& perceived, int id, const ReconstructionParams& params);
+
+/// For each point given in O (a grasp's contacts): the distance to the nearest observed
+/// model point, metres (infinity when nothing was observed). A contact farther than about
+/// the point spacing from every observed point lies on inferred surface.
+std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
 
 /// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);

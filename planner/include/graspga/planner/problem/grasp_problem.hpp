@@ -43,6 +43,8 @@ class GraspProblem {
 };
 
 /// The search space a problem uses for a hand and an object of this extent.
-SearchSpace make_search_space(SpaceKind kind, const HandModel& hand, const Eigen::Vector3d& extent_O_m);
+/// Without a table the hand may also come from below (z < 0 of O).
+SearchSpace make_search_space(SpaceKind kind, const HandModel& hand, const Eigen::Vector3d& extent_O_m,
+                              bool has_table = true);
 
 }  // namespace graspga

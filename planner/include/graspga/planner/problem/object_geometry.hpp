@@ -33,6 +33,9 @@ struct ObjectGeometry {
   Eigen::Vector3d extent_O_m{0, 0, 0};
   double radius_m = 0;
   Eigen::Vector3d centre_O{0, 0, 0};  ///< centroid of the points
+  /// A table at z = 0 of O (the default). False for an object alone (an object-only cloud,
+  /// a mesh): nothing but the object is an obstacle, and the hand may come from below.
+  bool has_table = true;
 };
 
 ObjectGeometry make_object_geometry(const ObjectModel& model, const ObjectGeometryParams& params = {});

@@ -25,9 +25,10 @@ class SearchSpace {
   /// phi in [-pi, pi], alpha in [0, pi], amplitudes within the hand's limits.
   static SearchSpace paper(const HandModel& hand);
   /// Ranges scaled to the object: Tx, Ty in +-(footprint half-size + reach), Tz in
-  /// [0, height + reach], reach = the hand's largest contact distance from its approach
-  /// point at the eigengrasp origin (plus 1 cm). `extent_O_m`: the object's box in O.
-  static SearchSpace scaled_to_object(const HandModel& hand, const Eigen::Vector3d& extent_O_m);
+  /// [0, height + reach] ([-reach, height + reach] without a table), reach = the hand's
+  /// largest contact distance from its approach point at the eigengrasp origin (plus 1 cm).
+  /// `extent_O_m`: the object's box in O.
+  static SearchSpace scaled_to_object(const HandModel& hand, const Eigen::Vector3d& extent_O_m, bool has_table = true);
 
   const GeneBounds& bounds() const { return bounds_; }
   std::size_t dimension() const { return bounds_.size(); }

@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// What one view saw to be empty. A depth sensor that measured a surface along a ray saw the
+/// space in front of it empty: a completed (inferred) point that lies there contradicts the
+/// observation and must go (free-space carving). Camera optical frame, metres; the sensor at
+/// the origin.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "graspga/core/cloud.hpp"
+#include "graspga/perception/camera.hpp"
+
+namespace graspga {
+
+class FreeSpace {
+ public:
+  /// Nothing known: seen_through() is always false.
+  FreeSpace() = default;
+  /// From the input as loaded. An organized cloud with intrinsics: each point is projected to
+  /// its pixel, and the nearest depth measured in the 3 x 3 pixels around it is what the
+  /// sensor saw along that ray. An unorganized cloud: the same over viewing directions from
+  /// the origin in bins of `bin_rad`, but only when the cloud looks like one sensor's view
+  /// from its origin (few points hidden behind others, as a merged or world-frame cloud has);
+  /// otherwise nothing is known and why() says so.
+  static FreeSpace from_input(const Cloud& cloud, const std::optional<CameraIntrinsics>& K, float bin_rad = 0.004f);
+
+  /// True when the sensor measured a surface more than `tol_m` behind `p_C` along its ray:
+  /// it saw through `p_C`. False where nothing was measured (missing depth, outside the view).
+  bool seen_through(const Eigen::Vector3f& p_C, float tol_m) const;
+  bool known() const { return kind_ != Kind::kNone; }
+  /// "pixels", "directions", or why nothing is known.
+  const std::string& why() const { return why_; }
+
+ private:
+  enum class Kind { kNone, kPixels, kDirections };
+  Kind kind_ = Kind::kNone;
+  std::string why_ = "no input";
+  // kPixels
+  CameraIntrinsics K_;
+  int width_ = 0, height_ = 0;
+  std::vector<float> depth_;  ///< z per pixel, +inf where missing
+  // kDirections
+  float bin_ = 0.004f;
+  std::unordered_map<std::int64_t, float> range_;  ///< nearest range per direction bin
+  std::int64_t key(int a, int b) const { return (static_cast<std::int64_t>(a) << 32) ^ static_cast<std::uint32_t>(b); }
+};
+
+}  // namespace graspga
