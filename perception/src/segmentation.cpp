@@ -521,10 +521,10 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
       scored.push_back({std::move(oriented), std::move(o)});
     }
     scene.times.cluster_ms += ms_since(t2);
-    // With an up direction, the first plane with an object seen whole on it and no
-    // furniture is the table (the old rule, and the common case): no need to look further.
-    if (!auto_up && !scored.empty() && scored.back().outcome.complete() > 0 && scored.back().outcome.furniture == 0)
-      break;
+    // The first plane with an object seen whole on it and no furniture is the table (the
+    // common case: a table top larger than anything else in view): no need to look further.
+    // A floor carries furniture, a wall nothing: those make the search go on.
+    if (!scored.empty() && scored.back().outcome.complete() > 0 && scored.back().outcome.furniture == 0) break;
     // Remove this plane's inliers and look for the next one.
     auto rest = std::make_shared<PclCloud>();
     pcl::ExtractIndices<pcl::PointXYZ> ex;

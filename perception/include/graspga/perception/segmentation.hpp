@@ -148,7 +148,8 @@ struct Scene {
 /// top of its support). Each is scored by what stands on it: the points of objects seen
 /// whole, a quarter of those of cut objects, minus half of those of furniture (clusters
 /// too big, or reaching the height limit: a floor carries table legs and chairs). The best
-/// score wins; a tie keeps the larger plane.
+/// score wins; a tie keeps the larger plane. The search stops early at the first plane with
+/// an object seen whole and no furniture on it (a table top, the largest plane in view).
 /// @throws Error(kEmptyCloud) if filtering leaves no point, Error(kNoPlane) if no plane
 /// meets the constraints, Error(kNoObject) if no cluster above the plane passes the bounds.
 Scene segment_scene(const Cloud& input, const SegmentationParams& params);
