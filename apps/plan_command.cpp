@@ -14,6 +14,7 @@
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/plot.hpp"
+#include "graspga/perception/scene_view.hpp"
 #include "graspga/planner/hand/hand_mesh.hpp"
 #include "graspga/planner/plan/planner.hpp"
 #include "param_binding.hpp"
@@ -313,6 +314,24 @@ void save_overlay(const std::string& path, const PlanRun& run) {
 }
 
 /// `warnings`: those of the plan (the perception's were printed when they arose).
+/// view.png, where no overlay can be drawn (an unorganized cloud, no intrinsics, a mesh):
+/// the scene, the object model and the best grasp's hand (start orange, closed green) from
+/// the sensor's side, or from above when the input's origin is not a sensor.
+void save_view(const std::string& path, const PlanRun& run) {
+  const HandModel& hand = run.problem.hand();
+  const Eigen::Isometry3d X_CO = run.model.X_CO.cast<double>();
+  std::vector<ViewMesh> meshes{{run.model.mesh_C, {90, 140, 230}}};
+  if (!run.result.grasps.empty()) {
+    const PlannedGrasp& g = run.result.grasps[0];
+    HandState st = make_state(hand);
+    forward_kinematics(hand, X_CO * g.start.X_OB, g.start.dofs, st);
+    meshes.push_back({hand_mesh(hand, st), {240, 150, 40}});
+    forward_kinematics_joints(hand, X_CO * g.closed.X_OB, g.closed.state.joints, st);
+    meshes.push_back({hand_mesh(hand, st), {60, 200, 90}});
+  }
+  save_rgb_png(path, render_view(run.perceived, run.model, meshes));
+}
+
 void print_summary(const PlanRun& run, const std::vector<std::string>& warnings, const std::string& grasps_path,
                    double total_ms) {
   const PlanResult& r = run.result;
@@ -400,8 +419,11 @@ int run_plan(PlanOptions& o) {
   write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));
   save_convergence_plot(out_path("convergence.png"), result.search, problem.hand().name);
   save_scene_ply(out_path("scene.ply"), run);
-  if (perceived.input.cloud.organized() && perceived.input.intrinsics && !result.grasps.empty())
+  const bool overlay = perceived.input.cloud.organized() && perceived.input.intrinsics && !result.grasps.empty();
+  if (overlay)
     save_overlay(out_path("overlay.png"), run);
+  else
+    save_view(out_path("view.png"), run);
   const auto t7 = Clock::now();
   j["timings_ms"] = {{"load", perceived.load_ms},    {"segmentation", perceived.segment_ms},
                      {"reconstruction", ms(t2, t3)}, {"problem_setup", ms(t3, t4)},

@@ -309,9 +309,38 @@ void write_segmentation(const std::string& out_dir, const PerceptionOptions& po,
   } else {
     save_labeled_pcd(out_path("labels.pcd"), input.cloud, scene.labels);
     j["files"] = {{"labels", "labels.pcd"}, {"overlay", nullptr}};
-    j["notes"].push_back("no overlay.png: an unorganized cloud has no image grid to draw on");
+    j["notes"].push_back("no overlay.png: an unorganized cloud has no image grid to draw on; view.png shows it");
+  }
+  if ((!input.cloud.organized() || !input.intrinsics) && !models.empty()) {
+    const int shown = perceived.target >= 0 ? perceived.target : 0;
+    std::vector<ViewMesh> meshes;
+    for (std::size_t k = 0; k < models.size(); ++k)
+      meshes.push_back({models[k].mesh_C, static_cast<int>(k) == shown ? Rgb8{90, 140, 230} : Rgb8{170, 170, 190}});
+    save_rgb_png(out_path("view.png"), render_view(perceived, models[static_cast<std::size_t>(shown)], meshes));
+    j["files"]["view"] = "view.png";
   }
   write_file_atomically(out_path("segments.json"), j.dump(2) + '\n');
+}
+
+RgbImage render_view(const Perceived& perceived, const ObjectModel& model, const std::vector<ViewMesh>& meshes) {
+  const Eigen::Vector3f up_C = model.X_CO.linear().col(2);
+  const Eigen::Vector3f target_C = model.X_CO * Eigen::Vector3f(0, 0, 0.5f * model.extent_O.z());
+  const bool from_origin =
+      perceived.scene.has_table && (perceived.input.cloud.organized() || perceived.free_space.known());
+  const float distance = std::max(0.45f, 5.f * model.radius_m);
+  const CameraIntrinsics K = [] {
+    CameraIntrinsics k;
+    k.fx = k.fy = 525;
+    k.cx = 319.5;
+    k.cy = 239.5;
+    k.width = 640;
+    k.height = 480;
+    return k;
+  }();
+  const Cloud empty;
+  const bool mesh_input = perceived.input.kind == InputKind::kMesh;
+  return render_scene_view(mesh_input ? empty : perceived.input.cloud, perceived.scene.labels, perceived.target, meshes,
+                           view_camera(target_C, up_C, from_origin, distance), K);
 }
 
 void print_perception(const Perceived& perceived, bool quiet) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "graspga/perception/perceive.hpp"
+#include "graspga/perception/scene_view.hpp"
 #include "graspga/reconstruction/object_model.hpp"
 
 namespace graspga::app {
@@ -47,6 +48,9 @@ nlohmann::json segments_json(const PerceptionOptions& po, const Perceived& perce
 /// model's clouds and meshes into `out_dir` (created).
 void write_segmentation(const std::string& out_dir, const PerceptionOptions& po, const Perceived& perceived,
                         const std::vector<ObjectModel>& models, nlohmann::json& j);
+/// A picture of the scene and `meshes` from a virtual camera (scene_view.hpp): from the
+/// sensor's side when the input's origin is a sensor, else from above the model.
+RgbImage render_view(const Perceived& perceived, const ObjectModel& model, const std::vector<ViewMesh>& meshes);
 /// The plane report on stdout (unless quiet), the warnings on stderr.
 void print_perception(const Perceived& perceived, bool quiet);
 

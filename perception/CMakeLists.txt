@@ -9,6 +9,7 @@ add_library(graspga_perception
   src/input.cpp
   src/perceive.cpp
   src/free_space.cpp
+  src/scene_view.cpp
   src/overlay.cpp
   src/plot.cpp)
 target_include_directories(graspga_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
