@@ -254,6 +254,7 @@ json segments_json(const PerceptionOptions& po, const Perceived& perceived, cons
                     {"carved_points", m.carved_count},
                     {"free_space", m.free_space},
                     {"completion", to_string(po.recon.completion)},
+                    {"completion_done", m.completion},
                     {"mirror_axis_shift_m", m.mirror_shift_m},
                     {"mesh", to_string(po.recon.mesh)},
                     {"mesh_vertices", m.mesh_C.vertices.size()},

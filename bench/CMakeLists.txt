@@ -17,3 +17,6 @@ add_executable(graspga-experiments experiments.cpp)
 target_link_libraries(graspga-experiments PRIVATE graspga_planner graspga_evaluation CLI11::CLI11 opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(graspga-experiments SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(graspga-experiments PRIVATE GRASPGA_DATA_DIR="${PROJECT_SOURCE_DIR}/data" GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(eval_any_scene eval_any_scene.cpp)
+target_link_libraries(eval_any_scene PRIVATE graspga_planner graspga_evaluation)

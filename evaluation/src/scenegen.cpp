@@ -335,6 +335,45 @@ CameraIntrinsics centred_intrinsics(int width, int height, double f) {
   return K;
 }
 
+namespace {
+
+void mesh_box(const TriangleMesh& m, Eigen::Vector3f& lo, Eigen::Vector3f& hi) {
+  lo = Eigen::Vector3f::Constant(1e9f);
+  hi = -lo;
+  for (const auto& v : m.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+}
+
+}  // namespace
+
+void lay_down(SceneSpec& spec, std::size_t k, float x, float y) {
+  Eigen::Vector3f lo, hi;
+  mesh_box(spec.objects.at(k).mesh_O, lo, hi);
+  const float half_height = 0.5f * (hi.z() - lo.z()), half_width = 0.5f * (hi.y() - lo.y());
+  spec.objects[k].X_WO = Eigen::Translation3f(x, y, half_width) *
+                         Eigen::AngleAxisf(static_cast<float>(M_PI / 2), Eigen::Vector3f::UnitY()) *
+                         Eigen::Translation3f(0, 0, -half_height);
+}
+
+void stack_on(SceneSpec& spec, std::size_t upper, std::size_t lower, float yaw_deg) {
+  Eigen::Vector3f lo, hi;
+  mesh_box(spec.objects.at(lower).mesh_O, lo, hi);
+  const Eigen::Isometry3f& below = spec.objects.at(lower).X_WO;
+  Eigen::Vector3f top_W = below * Eigen::Vector3f(0.5f * (lo.x() + hi.x()), 0.5f * (lo.y() + hi.y()), hi.z());
+  spec.objects.at(upper).X_WO = Eigen::Translation3f(top_W) *
+                                Eigen::AngleAxisf(yaw_deg * static_cast<float>(M_PI / 180), Eigen::Vector3f::UnitZ());
+}
+
+void look_straight_down(SceneSpec& spec, float x, float y, float height) {
+  spec.X_WC = Eigen::Isometry3f::Identity();
+  spec.X_WC.linear().col(0) = Eigen::Vector3f::UnitY();
+  spec.X_WC.linear().col(1) = Eigen::Vector3f::UnitX();
+  spec.X_WC.linear().col(2) = -Eigen::Vector3f::UnitZ();
+  spec.X_WC.translation() = Eigen::Vector3f(x, y, height);
+}
+
 RgbImage render_still(const std::vector<SceneObject>& objects, const Eigen::Vector3f& target, float distance_m,
                       const CameraIntrinsics& K, float table_m) {
   SceneSpec spec;

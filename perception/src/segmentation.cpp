@@ -226,6 +226,102 @@ struct ClusterOutcome {
   }
 };
 
+/// Splits a cluster where one object stands on another: at a height where the silhouette's
+/// width steps (by 15 mm and a quarter, over 3 bands of 5 mm on each side) and the lower
+/// part's top is a visible ledge around the upper part (60% of its points outside the upper
+/// footprint, in its top 15 mm, lie within 5 mm of its top: flat, as a support must be; a
+/// bottle's sloped shoulder is not). Each part at least 20 mm tall with `min_points`.
+/// Recursive: a stack of three splits twice.
+void split_stack(const PclCloud& pts, std::vector<int> idx, const Plane& plane, const ClusterParams& cp,
+                 std::vector<pcl::PointIndices>& out, std::vector<bool>& on_object, bool upper_part = false,
+                 int depth = 0) {
+  const auto [e1, e2] = plane_basis(plane.normal_C);
+  auto coords = [&](int i) {
+    const Eigen::Vector3f p = pts[static_cast<std::size_t>(i)].getVector3fMap();
+    return Eigen::Vector3f(p.dot(e1), p.dot(e2), plane.signed_distance(p));
+  };
+  const float band = 0.005f;
+  float top = 0;
+  for (int i : idx) top = std::max(top, coords(i).z());
+  const int bands = static_cast<int>(top / band) + 1;
+  auto keep = [&] {
+    pcl::PointIndices pi;
+    pi.indices = std::move(idx);
+    out.push_back(std::move(pi));
+    on_object.push_back(upper_part);
+  };
+  if (depth >= 2 || bands < 8 || bands > 400) return keep();
+  std::vector<Eigen::Vector2f> lo(static_cast<std::size_t>(bands), Eigen::Vector2f::Constant(1e9f)),
+      hi(static_cast<std::size_t>(bands), Eigen::Vector2f::Constant(-1e9f));
+  std::vector<int> count(static_cast<std::size_t>(bands), 0);
+  for (int i : idx) {
+    const Eigen::Vector3f c = coords(i);
+    const auto b = static_cast<std::size_t>(std::clamp(static_cast<int>(c.z() / band), 0, bands - 1));
+    lo[b] = lo[b].cwiseMin(c.head<2>());
+    hi[b] = hi[b].cwiseMax(c.head<2>());
+    ++count[b];
+  }
+  auto width = [&](int b0, int b1) {  // mean width over bands [b0, b1) that have points
+    float sum = 0;
+    int n = 0;
+    for (int b = std::max(0, b0); b < std::min(bands, b1); ++b)
+      if (count[static_cast<std::size_t>(b)] >= 3) {
+        sum += (hi[static_cast<std::size_t>(b)] - lo[static_cast<std::size_t>(b)]).maxCoeff();
+        ++n;
+      }
+    return n ? sum / static_cast<float>(n) : -1.f;
+  };
+  const int min_bands = static_cast<int>(0.02f / band);
+  int best_b = -1;
+  float best_step = 0;
+  for (int b = min_bands; b <= bands - min_bands; ++b) {  // a step between band b-1 and band b
+    const float below = width(b - 3, b), above = width(b, b + 3);
+    if (below < 0 || above < 0) continue;
+    const float step = std::abs(above - below);
+    if (step >= std::max(0.015f, 0.25f * std::max(above, below)) && step > best_step) {
+      best_step = step;
+      best_b = b;
+    }
+  }
+  if (best_b < 0) return keep();
+  const float step_h = static_cast<float>(best_b) * band;
+  // The upper part's footprint from its points clearly above the step (1 cm cells, dilated by one).
+  std::unordered_map<std::int64_t, bool> foot;
+  auto cell = [](const Eigen::Vector2f& q, int dx, int dy) {
+    return (static_cast<std::int64_t>(std::floor(q.x() / 0.01f)) + dx) * 1000003 +
+           (static_cast<std::int64_t>(std::floor(q.y() / 0.01f)) + dy);
+  };
+  for (int i : idx) {
+    const Eigen::Vector3f c = coords(i);
+    if (c.z() < step_h + 0.01f) continue;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) foot[cell(c.head<2>(), dx, dy)] = true;
+  }
+  // The ledge: points near the step outside that footprint; flat when most lie within 5 mm
+  // of their top.
+  std::vector<float> ledge;
+  for (int i : idx) {
+    const Eigen::Vector3f c = coords(i);
+    if (c.z() < step_h - 0.02f || c.z() > step_h + 0.015f || foot.count(cell(c.head<2>(), 0, 0))) continue;
+    ledge.push_back(c.z());
+  }
+  if (ledge.size() < 20) return keep();
+  std::sort(ledge.begin(), ledge.end());
+  const float ledge_top = ledge[ledge.size() * 95 / 100];
+  const auto flat = std::count_if(ledge.begin(), ledge.end(), [&](float z) { return z > ledge_top - 0.005f; });
+  if (flat < 0.6 * static_cast<double>(ledge.size())) return keep();
+  const float split_h = ledge_top + 0.004f;
+  std::vector<int> lower, upper;
+  for (int i : idx) (coords(i).z() < split_h ? lower : upper).push_back(i);
+  float upper_top = 0;
+  for (int i : upper) upper_top = std::max(upper_top, coords(i).z());
+  if (static_cast<int>(lower.size()) < cp.min_points || static_cast<int>(upper.size()) < cp.min_points ||
+      split_h < 0.02f || upper_top - split_h < 0.02f)
+    return keep();
+  split_stack(pts, std::move(lower), plane, cp, out, on_object, upper_part, depth + 1);
+  split_stack(pts, std::move(upper), plane, cp, out, on_object, true, depth + 1);
+}
+
 ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc, const SegmentationParams& params,
                             double tolerance_m, const StatusContext& ctx) {
   ClusterOutcome out;
@@ -282,6 +378,13 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
   ec.setSearchMethod(tree);
   ec.setInputCloud(above);
   ec.extract(clusters);
+  std::vector<bool> on_object(clusters.size(), false);  // split off the top of another: stands on it
+  if (cp.split_stacks) {
+    std::vector<pcl::PointIndices> split;
+    on_object.clear();
+    for (auto& cl : clusters) split_stack(*above, std::move(cl.indices), pc.plane, cp, split, on_object);
+    clusters = std::move(split);
+  }
   out.clusters_total = clusters.size();
 
   const auto [e1, e2] = plane_basis(pc.plane.normal_C);
@@ -298,7 +401,8 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
   }
   const BorderIndex border(ctx, pc.plane, static_cast<float>(cp.min_height_m));
   const float reach = ctx.reach;
-  for (const auto& cl : clusters) {
+  for (std::size_t ci = 0; ci < clusters.size(); ++ci) {
+    const auto& cl = clusters[ci];
     ObjectSegment obj;
     obj.points_C.reserve(cl.indices.size());
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = Eigen::Vector3f::Constant(-1e9f);
@@ -321,7 +425,7 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
     // nothing below its widest point: half its width may be hidden.
     const float gap =
         std::max(static_cast<float>(cp.max_support_gap_m), 0.5f * std::min(phi.x() - plo.x(), phi.y() - plo.y()));
-    if (plo.z() > static_cast<float>(cp.min_height_m) + gap) continue;
+    if (plo.z() > static_cast<float>(cp.min_height_m) + gap && !on_object[ci]) continue;
     const bool at_height_limit = phi.z() > static_cast<float>(cp.max_height_m) - reach;
     if (extent > cp.max_extent_m || at_height_limit) {  // furniture: counts against the plane as a table
       out.furniture_points += cl.indices.size();
@@ -702,8 +806,14 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
   };
   switch (sel.mode) {
     case Mode::kBest: {
-      for (const auto& o : scene.objects)  // sorted by size
-        if (o.complete()) return o.id;
+      // The biggest in the picture: the most input points (pixels), not the most voxels (a
+      // glass seen from above shows its inside too).
+      int best = -1;
+      for (const auto& o : scene.objects)
+        if (o.complete() &&
+            (best < 0 || o.input_point_count > scene.objects[static_cast<std::size_t>(best)].input_point_count))
+          best = o.id;
+      if (best >= 0) return best;
       for (const auto& o : scene.objects)
         if (!o.fragment) return doubt(o.id, "; no object is seen whole, so the largest was taken");
       return doubt(0, "; every object is a fragment");

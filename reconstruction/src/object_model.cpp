@@ -130,6 +130,32 @@ bool fit_round_axis(const std::vector<Eigen::Vector3f>& pts, std::size_t n_obs, 
   return true;
 }
 
+/// Seen from above, the hidden side is the underside: the observed points reflected through
+/// the horizontal plane at the lowest height seen (its 2nd percentile), clamped to the table.
+/// A lying cylinder shows its upper half down to its widest line, a box its top and sides:
+/// both come out whole.
+void complete_from_above(ObjectModel& m, const ReconstructionParams& prm) {
+  const Eigen::Vector3f n = m.table_normal_C;
+  const std::size_t n_obs = m.points_C.size();
+  std::vector<float> heights;
+  for (std::size_t i = 0; i < n_obs; ++i) heights.push_back(n.dot(m.points_C[i]) + m.table_d);
+  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(n_obs / 50), heights.end());
+  const float low = std::max(0.f, heights[n_obs / 50]);
+  const float h = static_cast<float>(prm.inferred_min_spacing_m);
+  std::unordered_set<Eigen::Vector3i, CellHash, CellEq> occupied;
+  for (std::size_t i = 0; i < n_obs; ++i) occupied.insert(cell_of(m.points_C[i], h));
+  for (std::size_t i = 0; i < n_obs; ++i) {
+    const float height = n.dot(m.points_C[i]) + m.table_d;
+    Eigen::Vector3f q = m.points_C[i] - 2.f * (height - low) * n;
+    const float qh = n.dot(q) + m.table_d;
+    if (qh < 0) q -= n * qh;
+    if (!occupied.insert(cell_of(q, h)).second) continue;
+    m.points_C.push_back(q);
+    m.normals_C.push_back(m.normals_C[i] - 2.f * n.dot(m.normals_C[i]) * n);
+    m.observed.push_back(0);
+  }
+}
+
 /// Adds mirrored points; returns the chosen axis shift (metres behind the visible centroid).
 double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   const Eigen::Vector3f n = m.table_normal_C;
@@ -137,6 +163,15 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
   Eigen::Vector3f c = Eigen::Vector3f::Zero();
   for (const auto& p : m.points_C) c += p;
   c /= static_cast<float>(n_obs);
+  // The line of sight to the object within `mirror_top_down_deg` of the vertical: the
+  // hidden side is the underside, not the back.
+  if (std::asin(std::clamp(-c.normalized().dot(n), -1.f, 1.f)) >
+      static_cast<float>((90.0 - prm.mirror_top_down_deg) * M_PI / 180.0)) {
+    complete_from_above(m, prm);
+    m.completion = "reflected below (seen from above)";
+    return 0;
+  }
+  m.completion = "half turn about a vertical axis";
   // Horizontal direction from the camera to the object.
   Eigen::Vector3f view = c - n * n.dot(c);
   if (view.norm() < 1e-6f) return 0;  // looking straight down: the hidden side is the bottom
@@ -190,7 +225,10 @@ double complete_by_mirror(ObjectModel& m, const ReconstructionParams& prm) {
         break;
       }
     }
-    if (!found) return 0;  // no consistent axis: keep the observed points only
+    if (!found) {  // no consistent axis: keep the observed points only
+      m.completion = "none (no consistent axis)";
+      return 0;
+    }
     if (strict_shift >= 0) shift = strict_shift;
     a = c + view * static_cast<float>(shift);
   }

@@ -36,28 +36,8 @@ Generated render_spec(SceneSpec spec) {
 /// The table's normal in the camera frame, from the generator's ground truth.
 Eigen::Vector3f true_up_C(const SceneSpec& spec) { return spec.X_WC.inverse().linear() * Eigen::Vector3f::UnitZ(); }
 
-/// The object `k` of a scene turned to lie on its side (a half-turn about world x of its
-/// base, raised by its half-width) at (x, y) on the table.
-void lay_down(SceneSpec& spec, std::size_t k, float x, float y) {
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
-  for (const auto& v : spec.objects[k].mesh_O.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  const float half_height = 0.5f * (hi.z() - lo.z()), radius = 0.5f * (hi.y() - lo.y());
-  spec.objects[k].X_WO = Eigen::Translation3f(x, y, radius) *
-                         Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY()) *
-                         Eigen::Translation3f(0, 0, -half_height);
-}
-
-/// A camera straight above (x, y), `height` above the table, image x along world y.
-void look_straight_down(SceneSpec& spec, float x, float y, float height) {
-  spec.X_WC = Eigen::Isometry3f::Identity();
-  spec.X_WC.linear().col(0) = Eigen::Vector3f::UnitY();
-  spec.X_WC.linear().col(1) = Eigen::Vector3f::UnitX();
-  spec.X_WC.linear().col(2) = -Eigen::Vector3f::UnitZ();
-  spec.X_WC.translation() = Eigen::Vector3f(x, y, height);
-}
+using scenegen::lay_down;
+using scenegen::look_straight_down;
 
 int best_iou_object(const Scene& s, const std::vector<std::uint16_t>& truth, int truth_label, double* iou_out) {
   int best = -1;
@@ -204,8 +184,12 @@ TEST(FreeSpace, LyingObjectSeenFromAboveIsNotDoubled) {
   const int target = choose_target(s, g.cloud, {});
   const FreeSpace free = FreeSpace::from_input(g.cloud, g.spec.K);
   ASSERT_TRUE(free.known()) << free.why();
-  const ObjectModel carved = build_object_model(s.objects[static_cast<std::size_t>(target)], s.plane, {}, &free);
-  const ObjectModel uncarved = build_object_model(s.objects[static_cast<std::size_t>(target)], s.plane, {});
+  // The half turn about a vertical axis (what the default did for every view before it
+  // reflected objects seen from above below them): the case that needs carving.
+  ReconstructionParams half_turn;
+  half_turn.mirror_top_down_deg = 0;
+  const ObjectModel carved = build_object_model(s.objects[static_cast<std::size_t>(target)], s.plane, half_turn, &free);
+  const ObjectModel uncarved = build_object_model(s.objects[static_cast<std::size_t>(target)], s.plane, half_turn);
   const std::size_t inferred_before = uncarved.points_C.size() - uncarved.observed_count();
   const std::size_t wrong_before = inferred_in_true_free_space(uncarved, g);
   const std::size_t wrong_after = inferred_in_true_free_space(carved, g);
@@ -216,6 +200,36 @@ TEST(FreeSpace, LyingObjectSeenFromAboveIsNotDoubled) {
   EXPECT_LT(20 * wrong_after, wrong_before) << "carved " << carved.carved_count << "; in true free space before "
                                             << wrong_before << ", after " << wrong_after;
   EXPECT_EQ(carved.carved_count + carved.points_C.size(), uncarved.points_C.size());
+  // The default, seen from above, reflects the points below: its underside is in no free space.
+  const ObjectModel below = build_object_model(s.objects[static_cast<std::size_t>(target)], s.plane, {}, &free);
+  EXPECT_EQ(below.completion, "reflected below (seen from above)");
+  EXPECT_LT(20 * inferred_in_true_free_space(below, g), wrong_before);
+}
+
+TEST(Stacks, EachStackedItemIsItsOwnObject) {
+  // A glass standing on a lying box, and a glass on a box on a box: split at the top of each
+  // lower item; measured per-object IoU against the generator's labels.
+  struct StackCase {
+    std::vector<std::string> names;
+    std::vector<std::pair<std::size_t, std::size_t>> on;  // (upper, lower)
+  };
+  const std::vector<StackCase> cases = {{{"toothpaste", "glass"}, {{1, 0}}},
+                                        {{"toothpaste", "toothpaste", "glass"}, {{1, 0}, {2, 1}}}};
+  for (const auto& c : cases) {
+    SceneSpec spec = scenegen::make_tabletop_scene(c.names, {}, 12);
+    for (const auto& [upper, lower] : c.on) scenegen::stack_on(spec, upper, lower, upper == 2 ? 0.f : 90.f);
+    const Generated g = render_spec(spec);
+    const Scene s = segment_scene(g.cloud, {});
+    EXPECT_EQ(s.objects.size(), c.names.size()) << s.plane_report;
+    for (std::size_t k = 0; k < c.names.size(); ++k) {
+      double iou = 0;
+      best_iou_object(s, g.render.labels, static_cast<int>(k + 2), &iou);
+      EXPECT_GT(iou, 0.6) << c.names.size() << " high, item " << k << " (" << c.names[k] << ")";
+    }
+  }
+  // A bottle's shoulder is a step in width too, but sloped: the bottle stays whole.
+  const auto bottle = test::generate({"bottle"}, {}, 4);
+  EXPECT_EQ(segment_scene(bottle.cloud, {}).objects.size(), 1u);
 }
 
 TEST(FreeSpace, UnorganizedViewFromItsOriginIsKnownAMergedCloudIsNot) {

@@ -91,6 +91,15 @@ SceneSpec make_tabletop_scene(const std::vector<std::pair<std::string, TriangleM
 
 Rendering render(const SceneSpec& spec);
 
+/// Scenes beyond a camera looking down at a row of standing objects (the cases real
+/// recordings bring: docs/perception.md). Object `k` laid on its side (its axis along world
+/// x), centred at (x, y) on the table.
+void lay_down(SceneSpec& spec, std::size_t k, float x_m, float y_m);
+/// Object `upper` stood on top of object `lower` (centred on its footprint, with a yaw).
+void stack_on(SceneSpec& spec, std::size_t upper, std::size_t lower, float yaw_deg = 0.f);
+/// The camera straight above (x, y), `height_m` above the table, image x along world y.
+void look_straight_down(SceneSpec& spec, float x_m, float y_m, float height_m);
+
 /// A picture (no sensor effects, white background) of `objects` given in a frame whose z = 0
 /// is the table, on a square table of side `table_m`, seen by `K` from `distance_m` away along
 /// a fixed oblique direction (front left, 35 degrees up) towards `target`. For figures.

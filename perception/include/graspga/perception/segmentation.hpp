@@ -56,12 +56,16 @@ struct ClusterParams {
   /// than 2 x `min_points` points, is a fragment: kept, never the default target.
   double fragment_m = 0.03;
   double fragment_height_m = 0.015;
+  /// One object standing on another is split at the top of the lower one (a step in the
+  /// silhouette's width above a flat ledge: docs/perception.md).
+  bool split_stacks = true;
 };
 
 /// How the target object is chosen among the clusters.
 struct TargetSelector {
-  /// kBest (the default): the largest object seen whole (ObjectSegment::complete()); where
-  /// none is, the largest that is not a fragment, with a warning.
+  /// kBest (the default): the object seen whole (ObjectSegment::complete()) with the most
+  /// input points (pixels: the biggest in the picture); where none is, the largest that is
+  /// not a fragment, with a warning. kLargest: the most points after downsampling.
   enum class Mode { kBest, kLargest, kNearest, kIndex, kPixel };
   Mode mode = Mode::kBest;
   int index = 0;                 ///< with kIndex: the object id (0-based, as in segments.json)

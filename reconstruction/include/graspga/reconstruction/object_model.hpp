@@ -52,6 +52,10 @@ struct ReconstructionParams {
   /// Free-space carving: an inferred point that the sensor saw through by more than this
   /// (a surface measured this far behind it along its ray) is removed (FreeSpace).
   double carve_tolerance_m = 0.01;
+  /// When the line of sight to the object is within this of the vertical (a camera looking
+  /// down on it), the mirror completion reflects the points below instead of turning them
+  /// about a vertical axis: the hidden side is the underside.
+  double mirror_top_down_deg = 30.0;
   /// Inferred points closer than this to an observed point are dropped as redundant.
   double inferred_min_spacing_m = 0.004;
   /// Poisson octree depth.
@@ -84,6 +88,7 @@ struct ObjectModel {
   Eigen::Vector3f table_normal_C{0, 0, 0};
   float table_d = 0;                    ///< table plane: table_normal_C . p + table_d = 0
   double mirror_shift_m = 0;            ///< where the completion put its axis (0 without completion)
+  std::string completion = "none";      ///< what the completion did: a half turn, reflected below, none
   std::size_t carved_count = 0;         ///< inferred points removed: the sensor saw through them
   std::string free_space = "not used";  ///< FreeSpace::why() of the carving
   std::size_t observed_count() const;
