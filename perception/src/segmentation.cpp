@@ -313,24 +313,54 @@ void split_stack(const PclCloud& pts, std::vector<int> idx, const Plane& plane, 
   }
   // The ledge: points near the step outside that footprint; flat when most lie within 5 mm
   // of their top.
+  std::vector<int> ledge_idx;
   std::vector<float> ledge;
   for (int i : idx) {
     const Eigen::Vector3f c = coords(i);
     if (c.z() < step_h - 0.02f || c.z() > step_h + 0.015f || foot.count(cell(c.head<2>(), 0, 0))) continue;
     ledge.push_back(c.z());
+    ledge_idx.push_back(i);
   }
   if (ledge.size() < 20) return keep();
-  std::sort(ledge.begin(), ledge.end());
-  const float ledge_top = ledge[ledge.size() * 95 / 100];
-  const auto flat = std::count_if(ledge.begin(), ledge.end(), [&](float z) { return z > ledge_top - 0.005f; });
-  if (flat < 0.6 * static_cast<double>(ledge.size())) return keep();
+  std::vector<float> sorted = ledge;
+  std::sort(sorted.begin(), sorted.end());
+  const float ledge_top = sorted[sorted.size() * 95 / 100];
+  // Flat: most of the ledge lies within 5 mm of its top, and faces up (its normals within
+  // 30 deg of the table's for half of those: a support; a bottle's shoulder slopes).
+  auto part = std::make_shared<PclCloud>();
+  for (int i : idx) part->push_back(pts[static_cast<std::size_t>(i)]);
+  std::unordered_map<int, std::size_t> local;
+  for (std::size_t k = 0; k < idx.size(); ++k) local[idx[k]] = k;
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(part);
+  ne.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  ne.setRadiusSearch(0.01);
+  pcl::PointCloud<pcl::Normal> normals;
+  ne.compute(normals);
+  std::size_t near_top = 0, facing_up = 0;
+  for (std::size_t k = 0; k < ledge_idx.size(); ++k) {
+    if (ledge[k] <= ledge_top - 0.005f) continue;
+    ++near_top;
+    const auto& nn = normals[local[ledge_idx[k]]];
+    const Eigen::Vector3f nv(nn.normal_x, nn.normal_y, nn.normal_z);
+    facing_up += nv.allFinite() && std::abs(nv.dot(plane.normal_C)) > std::cos(30 * M_PI / 180);
+  }
+  if (near_top < 0.6 * static_cast<double>(ledge.size()) || near_top < 20 || facing_up < 0.5 * near_top) return keep();
   const float split_h = ledge_top + 0.004f;
   std::vector<int> lower, upper;
   for (int i : idx) (coords(i).z() < split_h ? lower : upper).push_back(i);
   float upper_top = 0;
-  for (int i : upper) upper_top = std::max(upper_top, coords(i).z());
+  Eigen::Vector2f ulo = Eigen::Vector2f::Constant(1e9f), uhi = -ulo;
+  for (int i : upper) {
+    const Eigen::Vector3f c = coords(i);
+    upper_top = std::max(upper_top, c.z());
+    ulo = ulo.cwiseMin(c.head<2>());
+    uhi = uhi.cwiseMax(c.head<2>());
+  }
+  // A narrow part on a flat shoulder is a bottle's neck, not an item standing there: an item
+  // on top is at least `stack_min_width_m` wide.
   if (static_cast<int>(lower.size()) < cp.min_points || static_cast<int>(upper.size()) < cp.min_points ||
-      split_h < 0.02f || upper_top - split_h < 0.02f)
+      split_h < 0.02f || upper_top - split_h < 0.02f || (uhi - ulo).maxCoeff() < cp.stack_min_width_m)
     return keep();
   split_stack(pts, std::move(lower), plane, cp, out, on_object, upper_part, depth + 1);
   split_stack(pts, std::move(upper), plane, cp, out, on_object, true, depth + 1);

@@ -227,9 +227,15 @@ TEST(Stacks, EachStackedItemIsItsOwnObject) {
       EXPECT_GT(iou, 0.6) << c.names.size() << " high, item " << k << " (" << c.names[k] << ")";
     }
   }
-  // A bottle's shoulder is a step in width too, but sloped: the bottle stays whole.
+  // A bottle's shoulder is a step in width too, but sloped, and its neck narrow: the bottle
+  // stays whole, here and in the bundled four-object sample (seen from 0.9 m; it was split
+  // at its shoulder before the ledge had to face up).
   const auto bottle = test::generate({"bottle"}, {}, 4);
   EXPECT_EQ(segment_scene(bottle.cloud, {}).objects.size(), 1u);
+  InputSpec mixed;
+  mixed.path = std::string(GRASPGA_SOURCE_DIR) + "/data/samples/mixed/depth.png";
+  const Perceived p = perceive(with_companion_files(mixed), {}, {});
+  EXPECT_EQ(p.scene.objects.size(), 4u) << p.scene.plane_report;
 }
 
 TEST(FreeSpace, UnorganizedViewFromItsOriginIsKnownAMergedCloudIsNot) {

@@ -59,6 +59,8 @@ struct ClusterParams {
   /// One object standing on another is split at the top of the lower one (a step in the
   /// silhouette's width above a flat ledge: docs/perception.md).
   bool split_stacks = true;
+  /// The upper item of a stack is at least this wide (a bottle's neck on its shoulder is not).
+  double stack_min_width_m = 0.045;
 };
 
 /// How the target object is chosen among the clusters.
