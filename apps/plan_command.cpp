@@ -218,7 +218,9 @@ json grasps_json(const PlanRun& run) {
                  {"free_space", run.model.free_space},
                  {"mesh_triangles", run.model.mesh_C.triangles.size()}};
   const Plane& plane = run.perceived.scene.plane;
-  j["table_plane_C"] = {plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d};
+  j["table_plane_C"] = run.perceived.scene.has_table
+                           ? json::array({plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d})
+                           : json(nullptr);
   const ObjectSegment& target = run.perceived.scene.objects[static_cast<std::size_t>(run.perceived.target)];
   j["segmentation"] = {{"plane", run.perceived.scene.plane_report},
                        {"has_table", run.perceived.scene.has_table},

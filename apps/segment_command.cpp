@@ -64,13 +64,16 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
   cmd.add_option("--max-height", cl.max_height_m, "object points end this high above the table, m")
       ->capture_default_str();
   cmd.add_option("--object", o.object,
-                 "target object: best (the largest seen whole: not cut by the image border, crop box or a limit, "
-                 "not a fragment), largest, nearest, or an id K from segments.json")
+                 "target object: best (of the objects seen whole, not cut by the image border, crop box or a "
+                 "limit and not a fragment, the one with the most pixels), largest (most points), nearest, or an id "
+                 "K from segments.json")
       ->capture_default_str();
   cmd.add_option("--object-pixel", o.object_pixel, "target object by a pixel U,V of an organized input")
       ->delimiter(',')
       ->expected(2);
-  cmd.add_option("--completion", o.completion, "unseen side: mirror (half turn about a vertical axis) or none")
+  cmd.add_option("--completion", o.completion,
+                 "unseen side: mirror (half turn about a vertical axis; reflected below for an object seen from above; "
+                 "carved where the camera saw through) or none")
       ->capture_default_str();
   cmd.add_option("--mesh", o.mesh,
                  "object mesh: hull (closed, convex), heightfield (closed, follows a dished top), poisson (closed), "

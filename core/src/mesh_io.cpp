@@ -168,7 +168,16 @@ bool ply_has_faces(const std::string& path) {
   return false;
 }
 
-TriangleMesh load_ply_mesh(const std::string& path) {
+namespace {
+
+/// A PLY file's vertices (with colours and normals when every vertex has them) and faces.
+struct PlyData {
+  TriangleMesh mesh;
+  std::vector<Rgb8> colors;
+  std::vector<Eigen::Vector3f> normals;
+};
+
+PlyData read_ply(const std::string& path) {
   const std::string data = read_all(path, "PLY file");
   const std::size_t end = data.find("end_header");
   if (data.compare(0, 3, "ply") != 0 || end == std::string::npos || end > 65536)
@@ -211,25 +220,44 @@ TriangleMesh load_ply_mesh(const std::string& path) {
       throw Error(ErrorKind::kBadInput, path + ": PLY element '" + e.name + "' claims " + std::to_string(e.count) +
                                             " items in a " + std::to_string(room) + "-byte body");
   PlyCursor cur(path, data, body, ascii, format == "binary_big_endian");
-  TriangleMesh m;
+  PlyData out;
+  TriangleMesh& m = out.mesh;
   for (const auto& e : elements) {
-    int ix = -1, iy = -1, iz = -1;
+    int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, inx = -1, iny = -1, inz = -1;
     for (std::size_t k = 0; k < e.props.size(); ++k) {
-      if (e.props[k].name == "x") ix = static_cast<int>(k);
-      if (e.props[k].name == "y") iy = static_cast<int>(k);
-      if (e.props[k].name == "z") iz = static_cast<int>(k);
+      const std::string& n = e.props[k].name;
+      const int kk = static_cast<int>(k);
+      if (n == "x") ix = kk;
+      if (n == "y") iy = kk;
+      if (n == "z") iz = kk;
+      if (n == "red" || n == "r") ir = kk;
+      if (n == "green" || n == "g") ig = kk;
+      if (n == "blue" || n == "b") ib = kk;
+      if (n == "nx" || n == "normal_x") inx = kk;
+      if (n == "ny" || n == "normal_y") iny = kk;
+      if (n == "nz" || n == "normal_z") inz = kk;
     }
+    const bool colors = e.name == "vertex" && ir >= 0 && ig >= 0 && ib >= 0;
+    const bool normals = e.name == "vertex" && inx >= 0 && iny >= 0 && inz >= 0;
     if (e.name == "vertex" && (ix < 0 || iy < 0 || iz < 0))
       throw Error(ErrorKind::kBadInput, path + ": PLY vertex element without x, y and z");
     for (std::uint64_t i = 0; i < e.count; ++i) {
-      Eigen::Vector3f v(0, 0, 0);
+      Eigen::Vector3f v(0, 0, 0), nv(0, 0, 0);
+      double rgb[3] = {0, 0, 0};
       for (std::size_t k = 0; k < e.props.size(); ++k) {
         const PlyProperty& p = e.props[k];
         if (p.count_type.empty()) {
           const double x = cur.read(p.type);
-          if (static_cast<int>(k) == ix) v.x() = static_cast<float>(x);
-          if (static_cast<int>(k) == iy) v.y() = static_cast<float>(x);
-          if (static_cast<int>(k) == iz) v.z() = static_cast<float>(x);
+          const int kk = static_cast<int>(k);
+          if (kk == ix) v.x() = static_cast<float>(x);
+          if (kk == iy) v.y() = static_cast<float>(x);
+          if (kk == iz) v.z() = static_cast<float>(x);
+          if (kk == inx) nv.x() = static_cast<float>(x);
+          if (kk == iny) nv.y() = static_cast<float>(x);
+          if (kk == inz) nv.z() = static_cast<float>(x);
+          if (kk == ir) rgb[0] = x;
+          if (kk == ig) rgb[1] = x;
+          if (kk == ib) rgb[2] = x;
           continue;
         }
         const double n = cur.read(p.count_type);
@@ -247,11 +275,39 @@ TriangleMesh load_ply_mesh(const std::string& path) {
         }
       }
       if (e.name == "vertex") {
-        check_finite(path, v);
-        m.vertices.push_back(v);
+        m.vertices.push_back(v);  // NaN points are kept: a cloud may hold them
+        if (colors) {
+          const bool unit = ply_size(e.props[static_cast<std::size_t>(ir)].type) >= 4;  // float colours in [0, 1]
+          Rgb8 c;
+          for (int a = 0; a < 3; ++a)
+            c[static_cast<std::size_t>(a)] =
+                static_cast<std::uint8_t>(std::clamp(unit ? 255.0 * rgb[a] : rgb[a], 0.0, 255.0));
+          out.colors.push_back(c);
+        }
+        if (normals) out.normals.push_back(nv);
       }
     }
   }
+  return out;
+}
+
+}  // namespace
+
+Cloud load_ply_cloud(const std::string& path) {
+  PlyData d = read_ply(path);
+  Cloud c;
+  c.points = std::move(d.mesh.vertices);
+  c.width = static_cast<int>(c.points.size());
+  c.height = 1;
+  if (d.colors.size() == c.points.size()) c.colors = std::move(d.colors);
+  if (d.normals.size() == c.points.size()) c.normals = std::move(d.normals);
+  return c;
+}
+
+TriangleMesh load_ply_mesh(const std::string& path) {
+  PlyData d = read_ply(path);
+  TriangleMesh& m = d.mesh;
+  for (const auto& v : m.vertices) check_finite(path, v);
   if (m.triangles.empty()) throw Error(ErrorKind::kBadInput, path + ": PLY file with no faces");
   return m;
 }

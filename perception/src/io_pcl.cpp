@@ -1,9 +1,9 @@
-// PCD and PLY input/output. The only translation unit that includes PCL's io headers.
+// PCD input/output (PLY goes through core/src/mesh_io.cpp). The only translation unit that
+// includes PCL's io headers.
 #include <stdexcept>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
+#include "graspga/core/mesh.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/pcd_header.hpp"
 
@@ -207,16 +208,9 @@ Cloud load_cloud(const std::string& path) {
     }
     if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
   } else if (kind == InputKind::kPly || (kind == InputKind::kMesh && read_head(path, 3) == "ply")) {
-    if (read_head(path, 3) != "ply")
-      throw Error(ErrorKind::kBadInput, path + ": not a PLY file (expected the magic word 'ply')");
-    pcl::PLYReader reader;
-    int rc = -1;
-    try {
-      rc = reader.read(path, blob);
-    } catch (const std::exception& e) {
-      throw Error(ErrorKind::kBadInput, path + ": malformed PLY: " + e.what());
-    }
-    if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PLY");
+    // The project's own checked reader: PCL's aborts on an assertion in its colour callback
+    // for some malformed files (issue 18).
+    return load_ply_cloud(path);
   } else {
     throw Error(ErrorKind::kBadInput,
                 path + ": expected a .pcd or .ply cloud, found an image (use it as a depth image)");

@@ -82,6 +82,47 @@ TEST(Io, PlyCloudLoads) {
   const Cloud p = load_cloud(dir + "/p.ply");
   ASSERT_EQ(p.size(), 3u);
   EXPECT_FLOAT_EQ(p.points[1].x(), 0.1f);
+  // Colours and normals, binary little-endian.
+  std::string body;
+  auto put = [&](const void* v, std::size_t n) { body.append(static_cast<const char*>(v), n); };
+  for (int i = 0; i < 2; ++i) {
+    const float xyz[3] = {0.5f * i, 0, 1}, n[3] = {0, 0, -1};
+    const unsigned char rgb[3] = {10, 20, static_cast<unsigned char>(30 + i)};
+    put(xyz, 12);
+    put(rgb, 3);
+    put(n, 12);
+  }
+  write_text(dir + "/c.ply",
+             "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+             "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nproperty float nx\n"
+             "property float ny\nproperty float nz\nend_header\n" +
+                 body);
+  const Cloud c = load_cloud(dir + "/c.ply");
+  ASSERT_EQ(c.size(), 2u);
+  ASSERT_TRUE(c.has_colors());
+  ASSERT_TRUE(c.has_normals());
+  EXPECT_EQ(c.colors[1][2], 31);
+  EXPECT_FLOAT_EQ(c.normals[0].z(), -1.f);
+  EXPECT_FLOAT_EQ(c.points[1].x(), 0.5f);
+}
+
+TEST(Io, MalformedPlyCloudsAreRefusedNotCrashed) {
+  // Issue 18: PCL's PLY reader aborted on an assertion in its colour callback. The checked
+  // reader refuses each of these with kBadInput.
+  const std::string dir = test::temp_dir("io_badply");
+  const std::string head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  write_text(dir + "/short.ply", head + std::string(40, '\x01'));
+  write_text(dir + "/type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n1\n");
+  write_text(dir + "/noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n");
+  write_text(dir + "/format.ply", "ply\nformat utf8 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n");
+  write_text(dir + "/noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float q\nend_header\n1\n");
+  for (const char* f : {"short.ply", "type.ply", "noend.ply", "format.ply", "noxyz.ply"}) {
+    std::string msg;
+    EXPECT_EQ(code_of([&] { load_cloud(dir + "/" + f); }, &msg), ErrorKind::kBadInput) << f;
+    EXPECT_NE(msg.find(f), std::string::npos) << msg;
+  }
 }
 
 TEST(Io, BadInputsGiveTheDocumentedCode) {

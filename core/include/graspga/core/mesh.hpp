@@ -49,6 +49,10 @@ TriangleMesh load_obj(const std::string& path);
 /// or binary with a face element). Polygons are fanned into triangles. Counts are checked
 /// against the file size before allocating. @throws Error(kBadInput) naming the file.
 TriangleMesh load_mesh(const std::string& path);
+/// A PLY file's vertices as an unorganized cloud, with their colours (`red green blue`) and
+/// normals (`nx ny nz`) when every vertex has them; faces are ignored. The same checked
+/// reader as load_mesh (PCL's PLY reader aborts on some malformed files).
+Cloud load_ply_cloud(const std::string& path);
 /// True when `path` is a PLY file whose header declares faces (a mesh, not a cloud).
 bool ply_has_faces(const std::string& path);
 
