@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
@@ -10,6 +11,9 @@
 namespace graspga::app {
 
 void apply_config_file(CLI::App& cmd, const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorKind::kBadInput, path + ": expected a YAML config file, found a directory");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

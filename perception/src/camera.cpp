@@ -44,24 +44,34 @@ CameraIntrinsics load_opencv(const std::string& path) {
   }
   if (!fs.isOpened()) throw Error(ErrorKind::kBadInput, path + ": cannot parse OpenCV calibration file");
   cv::Mat K;
-  for (const char* key : {"camera_matrix", "cameraMatrix", "K"}) {
-    fs[key] >> K;
-    if (!K.empty()) break;
+  try {  // OpenCV asserts (throws) when a matrix's data has fewer values than rows x cols
+    for (const char* key : {"camera_matrix", "cameraMatrix", "K"}) {
+      fs[key] >> K;
+      if (!K.empty()) break;
+    }
+  } catch (const cv::Exception&) {
+    throw Error(ErrorKind::kBadInput, path +
+                                          ": the camera matrix is malformed (its 'data' must hold rows x cols = 9 "
+                                          "numbers)");
   }
   if (K.empty() || K.total() != 9)
     throw Error(ErrorKind::kBadInput, path + ": expected a 3x3 'camera_matrix' (or 'cameraMatrix') entry");
   K.convertTo(K, CV_64F);
   std::vector<double> k(K.begin<double>(), K.end<double>());
   int w = 0, h = 0;
-  if (!fs["image_width"].empty()) fs["image_width"] >> w;
-  if (!fs["image_height"].empty()) fs["image_height"] >> h;
-  if (w == 0 && !fs["imageSize"].empty()) {
-    std::vector<int> size;
-    fs["imageSize"] >> size;
-    if (size.size() == 2) {
-      w = size[0];
-      h = size[1];
+  try {
+    if (!fs["image_width"].empty()) fs["image_width"] >> w;
+    if (!fs["image_height"].empty()) fs["image_height"] >> h;
+    if (w == 0 && !fs["imageSize"].empty()) {
+      std::vector<int> size;
+      fs["imageSize"] >> size;
+      if (size.size() == 2) {
+        w = size[0];
+        h = size[1];
+      }
     }
+  } catch (const cv::Exception&) {
+    throw Error(ErrorKind::kBadInput, path + ": image_width, image_height or imageSize is not an integer");
   }
   return from_matrix(k, w, h, path);
 }

@@ -147,6 +147,9 @@ TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
   const Result seg =
       graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");
   EXPECT_EQ(seg.code, 3) << seg.out;  // a missing config file is bad input
+  const Result folder = graspga("segment " + sample() + " --config " + dir + " --out " + dir + "/s --print-config");
+  EXPECT_EQ(folder.code, 3) << folder.out;  // so is a folder (was an internal error, exit 1)
+  EXPECT_NE(folder.out.find("found a directory"), std::string::npos) << folder.out;
   std::ofstream(dir + "/seg.yaml") << "voxel: 0.004\n";
   const Result seg2 =
       graspga("segment " + sample() + " --config " + dir + "/seg.yaml --out " + dir + "/s --print-config");

@@ -41,7 +41,10 @@ TEST(Camera, MalformedIntrinsicsNameTheProblem) {
   std::ofstream(dir + "/bad.yaml") << "image_width: 640\nfoo: [1, 2\n";
   std::ofstream(dir + "/nok.yaml") << "image_width: 640\nimage_height: 480\n";
   std::ofstream(dir + "/short.yaml") << "K: [1, 2, 3]\n";
-  for (const char* f : {"/bad.yaml", "/nok.yaml", "/short.yaml", "/absent.yaml"}) {
+  // An OpenCV matrix whose data is shorter than rows x cols: OpenCV throws from inside.
+  std::ofstream(dir + "/cvshort.yml") << "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                                         "   dt: d\n   data: [ 525., 0., 319.5 ]\n";
+  for (const char* f : {"/bad.yaml", "/nok.yaml", "/short.yaml", "/absent.yaml", "/cvshort.yml"}) {
     try {
       load_intrinsics(dir + f);
       ADD_FAILURE() << f << " was accepted";
