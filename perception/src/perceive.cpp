@@ -29,10 +29,7 @@ Scene object_alone(const Cloud& cloud, const SegmentationParams& params, bool fi
   }
   if (o.points_C.empty()) throw Error(ErrorKind::kEmptyCloud, "no finite point in the input");
   o.centroid_C = (sum / static_cast<double>(o.points_C.size())).cast<float>();
-  for (const auto& q : o.points_C) {
-    const Eigen::Vector3f d = q - o.centroid_C;
-    o.normals_C.push_back(d.norm() > 1e-9f ? Eigen::Vector3f(d.normalized()) : Eigen::Vector3f::UnitZ());
-  }
+  // No normals: build_object_alone() gives the model its own (away from the centroid).
   o.bbox_min_C = lo;
   o.bbox_max_C = hi;
   o.height_m = hi.z() - lo.z();

@@ -61,11 +61,11 @@ class TouchTest {
   bool touches(const HandState& st, int l, double moved) {
     const auto li = static_cast<std::size_t>(l);
     const Link& link = ev_.hand().links[li];
-    for (const auto& s : link.shapes) {  // the table: exact lowest point
-      if (!ev_.object().has_table) break;
-      const double z = shape_lowest_z(s, st.X_OL[li] * s.X_LS);
-      if (z < std::min(ev_.params().collision_clearance_m, kTouchM)) return true;
-    }
+    if (ev_.object().has_table)
+      for (const auto& s : link.shapes) {  // the table: exact lowest point
+        const double z = shape_lowest_z(s, st.X_OL[li] * s.X_LS);
+        if (z < std::min(ev_.params().collision_clearance_m, kTouchM)) return true;
+      }
     const double now = travel_[li] + moved;
     const auto& sdf = ev_.object().sdf;
     const float far = link.bound_radius + sdf.spec().cell_m;

@@ -76,15 +76,15 @@ Evaluation Evaluator::collision(EvalWorkspace& ws, double clearance_m, double ta
     const Eigen::Isometry3d& X_OL = ws.hand.X_OL[l];
     bool hit = false;
     // Table (z <= 0 in O): exact, per shape.
-    for (const auto& s : link.shapes) {
-      if (!object_.has_table) break;
-      const double z = shape_lowest_z(s, X_OL * s.X_LS);
-      if (z < table_clearance_m) {
-        hit = true;
-        e.table_collision = true;
-        deepest = std::max(deepest, table_clearance_m - z);
+    if (object_.has_table)
+      for (const auto& s : link.shapes) {
+        const double z = shape_lowest_z(s, X_OL * s.X_LS);
+        if (z < table_clearance_m) {
+          hit = true;
+          e.table_collision = true;
+          deepest = std::max(deepest, table_clearance_m - z);
+        }
       }
-    }
     // Object: the link's bounding sphere, then each patch's, then the samples.
     const Eigen::Isometry3f X = X_OL.cast<float>();
     if (object_.sdf.distance(X * link.bound_center_L) > link.bound_radius + slack + clear) {
