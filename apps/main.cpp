@@ -7,6 +7,7 @@
 #include "evaluate_command.hpp"
 #include "hands_command.hpp"
 #include "plan_command.hpp"
+#include "score_command.hpp"
 #include "segment_command.hpp"
 
 int main(int argc, char** argv) {
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
   app::add_plan_command(app, plan);
   app::EvaluateOptions evaluate;
   app::add_evaluate_command(app, evaluate);
+  app::ScoreOptions score;
+  app::add_score_command(app, score);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("hands")) return app::run_hands(hands);
     if (app.got_subcommand("plan")) return app::run_plan(plan);
     if (app.got_subcommand("evaluate")) return app::run_evaluate(evaluate);
+    if (app.got_subcommand("score")) return app::run_score(score);
   } catch (const Error& e) {
     std::cerr << "graspga: error: " << e.what() << "\n";
     return app::exit_code(e.kind());

@@ -1,5 +1,6 @@
 // One full evaluation (genes -> FK -> Q -> collision) per iteration, on one core.
-// Target (issue): Barrett against a 5,000-point object in at most 10 us.
+// Target (issue): Barrett against a 5,000-point object in at most 10 us; Q to the mesh's
+// surface at most 1.5 times Q to the points (evaluate vs evaluate_q_to_points).
 // Run: build/bin/bench_evaluation --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -47,9 +48,10 @@ struct Problem {
 /// of that mesh (the real model has about 1,500 points).
 /// `near`: candidates with the approach point within the object's box grown by the hand's
 /// reach (where a converging GA spends its time); otherwise uniform over the paper's space.
-Problem& problem(const std::string& hand, int points, bool near) {
-  static std::map<std::tuple<std::string, int, bool>, std::unique_ptr<Problem>> cache;
-  auto& slot = cache[{hand, points, near}];
+/// `surface`: Q to the mesh's surface (SurfaceClosestPoint, the default), else to the points.
+Problem& problem(const std::string& hand, int points, bool near, bool surface = true) {
+  static std::map<std::tuple<std::string, int, bool, bool>, std::unique_ptr<Problem>> cache;
+  auto& slot = cache[{hand, points, near, surface}];
   if (slot) return *slot;
   slot = std::make_unique<Problem>();
   Problem& p = *slot;
@@ -57,7 +59,9 @@ Problem& problem(const std::string& hand, int points, bool near) {
   const TriangleMesh& glass = pipeline_glass();
   p.object = make_object_geometry(sample_surface(glass, static_cast<std::size_t>(points), 3), glass);
   p.space = SearchSpace::paper(p.hand);
-  p.ev = std::make_unique<Evaluator>(p.hand, p.object, p.space);
+  QualityParams qp;
+  qp.to_surface = surface;
+  p.ev = std::make_unique<Evaluator>(p.hand, p.object, p.space, qp);
   std::mt19937_64 rng(42);
   const auto& b = p.space.bounds();
   const double reach = 1000 * hand_reach_m(p.hand);
@@ -75,8 +79,9 @@ Problem& problem(const std::string& hand, int points, bool near) {
   return p;
 }
 
-void evaluate_with(benchmark::State& state, const std::string& hand, bool near, EvalExtras extras) {
-  Problem& p = problem(hand, static_cast<int>(state.range(0)), near);
+void evaluate_with(benchmark::State& state, const std::string& hand, bool near, EvalExtras extras,
+                   bool surface = true) {
+  Problem& p = problem(hand, static_cast<int>(state.range(0)), near, surface);
   EvalWorkspace ws = p.ev->make_workspace();
   std::size_t k = 0, colliding = 0;
   for (auto _ : state) {
@@ -89,6 +94,46 @@ void evaluate_with(benchmark::State& state, const std::string& hand, bool near, 
 }
 
 void evaluate(benchmark::State& state, const std::string& hand, bool near) { evaluate_with(state, hand, near, {}); }
+
+/// The same evaluation with Q to the object's points (the cloud-to-hand distances): what the
+/// surface field costs is the ratio to `evaluate`.
+void evaluate_q_to_points(benchmark::State& state, const std::string& hand, bool near) {
+  evaluate_with(state, hand, near, {}, false);
+}
+
+/// Not a timing: the surface field's error against exact closest points (brute force over
+/// the mesh), over the virtual contacts of the `near` candidates (where the search spends its
+/// evaluations). Counters: the share answered exactly, the mean and largest error (mm), and
+/// the largest within 15 mm of the surface (the field's exact band).
+void surface_field_error(benchmark::State& state) {
+  Problem& p = problem("barrett", 5000, true);
+  const SurfaceClosestPoint& f = p.object.surface;
+  EvalWorkspace ws = p.ev->make_workspace();
+  double sum = 0, worst = 0, worst_band = 0;
+  std::size_t n = 0, exact = 0;
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < 1024; ++k) {
+      eigengrasps_to_dofs(p.hand, p.space.amplitudes(p.genes[k].data()), ws.dofs);
+      forward_kinematics(p.hand, p.space.base_pose(p.hand, p.genes[k].data()), ws.dofs, ws.hand);
+      for (const auto& c : ws.hand.contact_p_O) {
+        const Eigen::Vector3f q = c.cast<float>();
+        const double d_exact = (f.nearest_exact(q) - q).norm(), d = (f.nearest(q) - q).norm();
+        const double e = 1000.0 * (d - d_exact);
+        sum += e;
+        worst = std::max(worst, e);
+        if (d_exact < f.exact_band_m()) worst_band = std::max(worst_band, e);
+        exact += e < 1e-6;
+        ++n;
+      }
+    }
+  }
+  state.counters["queries"] = static_cast<double>(n);
+  state.counters["exact_share"] = static_cast<double>(exact) / static_cast<double>(n);
+  state.counters["mean_error_mm"] = sum / static_cast<double>(n);
+  state.counters["max_error_mm"] = worst;
+  state.counters["max_error_in_band_mm"] = worst_band;
+  state.counters["candidates_per_band_cell"] = f.mean_candidates();
+}
 
 /// The closure objective's evaluation: Q, collision and the potential epsilon (the last only
 /// for candidates that do not collide).
@@ -171,6 +216,8 @@ void build_grids(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK_CAPTURE(evaluate, barrett_near, std::string("barrett"), true)->Arg(5000)->Arg(1000)->Arg(10000)->Arg(100000);
+BENCHMARK_CAPTURE(evaluate_q_to_points, barrett_near, std::string("barrett"), true)->Arg(5000)->Arg(1000);
+BENCHMARK(surface_field_error)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(evaluate, barrett_uniform, std::string("barrett"), false)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate_closure, barrett_near, std::string("barrett"), true)->Arg(5000);
 BENCHMARK(potential_epsilon)->Arg(4)->Arg(8)->Arg(19);

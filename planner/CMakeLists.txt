@@ -21,6 +21,7 @@ add_library(graspga_planner
   src/grasp/pregrasp.cpp
   src/grasp/execution.cpp
   src/grasp/wrench_quality.cpp
+  src/grasp/score.cpp
   src/plan/params.cpp
   src/plan/planner.cpp
   src/plan/diagnosis.cpp)

@@ -195,27 +195,45 @@ std::vector<Eigen::Vector3f> sample_surface(const TriangleMesh& m, std::size_t n
   return out;
 }
 
-float point_triangle_distance2(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                               const Eigen::Vector3f& c) {
-  // Closest point by Voronoi regions (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3f closest_point_on_triangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                          const Eigen::Vector3f& c) {
+  // Voronoi regions of the vertices, edges and face (Ericson, Real-Time Collision Detection, 5.1.5).
   const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
   const float d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
+  if (d1 <= 0 && d2 <= 0) return a;
   const Eigen::Vector3f bp = p - b;
   const float d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
+  if (d3 >= 0 && d4 <= d3) return b;
   const float vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).squaredNorm();
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
   const Eigen::Vector3f cp = p - c;
   const float d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
+  if (d6 >= 0 && d5 <= d6) return c;
   const float vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).squaredNorm();
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
   const float va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).squaredNorm();
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
   const float denom = 1.f / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).squaredNorm();
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+float point_triangle_distance2(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                               const Eigen::Vector3f& c) {
+  return (p - closest_point_on_triangle(p, a, b, c)).squaredNorm();
+}
+
+Eigen::Vector3f closest_point_on_mesh(const Eigen::Vector3f& p, const TriangleMesh& m) {
+  Eigen::Vector3f best = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  float best2 = std::numeric_limits<float>::infinity();
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3f q = closest_point_on_triangle(p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+    const float d2 = (q - p).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best = q;
+    }
+  }
+  return best;
 }
 
 std::vector<float> distances_to_mesh(const std::vector<Eigen::Vector3f>& queries, const TriangleMesh& m) {

@@ -104,6 +104,38 @@ TEST(Quality, ClosestPointGridErrorIsBounded) {
   EXPECT_LT(sum / n, 0.0005);
 }
 
+TEST(Quality, SurfaceClosestPointIsExactNearTheSurfaceAndBoundedBeyond) {
+  // A wavy solid of revolution (curved, with edges at its caps) and queries all round it.
+  std::vector<Eigen::Vector2f> profile{{0, 0}};
+  for (int k = 0; k <= 20; ++k)
+    profile.emplace_back(0.03f + 0.008f * std::sin(0.9f * k), 0.006f * static_cast<float>(k));
+  profile.emplace_back(0, 0.12f);
+  const TriangleMesh mesh = make_revolution(profile, 64);
+  const float h = 0.003f, band = 0.015f;
+  const SurfaceClosestPoint field(mesh, 0.1f, h, band);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(-0.09f, 0.09f), Z(-0.06f, 0.18f);
+  double worst_far = 0;
+  int near = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Eigen::Vector3f q(U(rng), U(rng), Z(rng));
+    const float exact = (field.nearest_exact(q) - q).norm();
+    const Eigen::Vector3f got_p = field.nearest(q);
+    const float got = (got_p - q).norm();
+    ASSERT_GE(got + 1e-6f, exact);
+    ASSERT_LT((closest_point_on_mesh(got_p, mesh) - got_p).norm(), 1e-6f) << "not on the surface";
+    if (exact < band - 2 * h) {  // the band holds every cell whose centre is within it
+      ++near;
+      ASSERT_NEAR(got, exact, 1e-6f) << q.transpose();
+    } else {
+      worst_far = std::max(worst_far, double(got - exact));
+    }
+  }
+  RecordProperty("worst_error_beyond_band_mm", std::to_string(1000 * worst_far));
+  EXPECT_GT(near, 300);
+  EXPECT_LE(worst_far, std::sqrt(3.0) * h + 0.5 * h);
+}
+
 TEST(Collision, SignedDistanceGridOfABox) {
   const TriangleMesh box = scenegen::make_box(0.1f, 0.1f, 0.1f);  // z in [0, 0.1]
   const SignedDistanceGrid sdf(box, 0.03f, 0.003f);

@@ -23,10 +23,7 @@ PregraspCheck make_pregrasp(const Evaluator& ev, const CollisionChecker& fcl, Ev
   p.q_mm = e.q_mm;
   p.contact_delta_mm = ws.delta_mm;
   for (std::size_t i = 0; i < hand.contacts.size(); ++i)
-    p.contact_distance_mm.push_back(
-        1000.0 * (ev.object().closest.points()[static_cast<std::size_t>(ws.nearest_point[i])].cast<double>() -
-                  ws.hand.contact_p_O[i])
-                     .norm());
+    p.contact_distance_mm.push_back(1000.0 * (ws.nearest_O[i] - ws.hand.contact_p_O[i]).norm());
   return PregraspCheck::kOk;
 }
 

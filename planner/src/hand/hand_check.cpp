@@ -24,6 +24,23 @@ double shape_signed_distance(const CollisionShape& s, const Eigen::Vector3d& p_L
     }
     case ShapeType::kSphere:
       return p.norm() - s.size.x();
+    case ShapeType::kMesh: {
+      // Unsigned distance to the nearest triangle, negative when p is behind that triangle's
+      // face (inside a closed, outward-oriented mesh; exact away from edges).
+      const TriangleMesh& m = *s.mesh;
+      const Eigen::Vector3f q = p.cast<float>();
+      float best = std::numeric_limits<float>::infinity(), side = 1;
+      for (const auto& t : m.triangles) {
+        const Eigen::Vector3f& a = m.vertices[t[0]];
+        const Eigen::Vector3f c = closest_point_on_triangle(q, a, m.vertices[t[1]], m.vertices[t[2]]);
+        const float d = (q - c).norm();
+        if (d < best - 1e-7f) {
+          best = d;
+          side = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a).dot(q - c) < 0 ? -1.f : 1.f;
+        }
+      }
+      return static_cast<double>(side * best);
+    }
   }
   return std::numeric_limits<double>::infinity();
 }

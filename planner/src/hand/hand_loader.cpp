@@ -70,6 +70,11 @@ void add_samples(Link& link) {
           local.emplace_back(r * std::cos(t), r * std::sin(t), -L / 2 + L * i / (nl - 1));
         }
       for (int sign = -1; sign <= 1; sign += 2) local.emplace_back(0, 0, sign * L / 2);
+    } else if (s.type == ShapeType::kMesh) {
+      // Its vertices and a seeded area-weighted sampling at about the same spacing.
+      for (const auto& v : s.mesh->vertices) local.push_back(v.cast<double>());
+      const auto n = static_cast<std::size_t>(std::ceil(s.mesh->surface_area() / (kSampleSpacing * kSampleSpacing)));
+      for (const auto& v : sample_surface(*s.mesh, std::max<std::size_t>(n, 1), 1)) local.push_back(v.cast<double>());
     } else {
       const double r = s.size[0];
       const int n = std::max(12, static_cast<int>(4 * M_PI * r * r / (kSampleSpacing * kSampleSpacing)));
@@ -114,6 +119,34 @@ void add_samples(Link& link) {
   float r = 0;
   for (const auto& p : pts) r = std::max(r, (p - link.bound_center_L).norm());
   link.bound_radius = r;
+}
+
+/// A link's collision mesh: `filename` relative to the URDF's folder (or absolute, or
+/// file://); package:// needs a ROS package path, which a hand file here has not.
+std::shared_ptr<const TriangleMesh> load_link_mesh(const std::string& urdf_file, const std::string& link,
+                                                   std::string filename, const Eigen::Vector3d& scale) {
+  if (filename.rfind("package://", 0) == 0)
+    fail(urdf_file, "link '" + link + "': mesh '" + filename +
+                        "': package:// paths are not resolved; give the path relative to the URDF's folder");
+  if (filename.rfind("file://", 0) == 0) filename = filename.substr(7);
+  fs::path path(filename);
+  if (path.is_relative()) path = fs::path(urdf_file).parent_path() / path;
+  if (!scale.allFinite() || (scale.array() <= 0).any())
+    fail(urdf_file, "link '" + link + "': mesh scale must be positive");
+  TriangleMesh m;
+  try {
+    m = load_mesh(path.string());
+  } catch (const Error& e) {
+    fail(urdf_file, "link '" + link + "': collision mesh: " + e.what());
+  }
+  if (m.empty()) fail(urdf_file, "link '" + link + "': collision mesh " + path.string() + " has no triangles");
+  for (auto& v : m.vertices) {
+    v = v.cwiseProduct(scale.cast<float>());
+    if (!v.allFinite()) fail(urdf_file, "link '" + link + "': collision mesh " + path.string() + ": non-finite vertex");
+  }
+  if (m.signed_volume() < 0)  // outward faces: the sense that gives a positive volume
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return std::make_shared<const TriangleMesh>(std::move(m));
 }
 
 void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string& base, const std::string& sidecar) {
@@ -164,9 +197,21 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
           s.size = Eigen::Vector3d(sp->radius, 0, 0);
           break;
         }
+        case urdf::Geometry::MESH: {
+          auto me = std::static_pointer_cast<urdf::Mesh>(c->geometry);
+          s.type = ShapeType::kMesh;
+          s.mesh =
+              load_link_mesh(urdf_file, ul->name, me->filename, Eigen::Vector3d(me->scale.x, me->scale.y, me->scale.z));
+          Eigen::Vector3f lo = s.mesh->vertices[0], hi = lo;
+          for (const auto& v : s.mesh->vertices) {
+            lo = lo.cwiseMin(v);
+            hi = hi.cwiseMax(v);
+          }
+          s.size = (hi - lo).cast<double>();
+          break;
+        }
         default:
-          fail(urdf_file,
-               "link '" + ul->name + "': only box, cylinder and sphere collision geometry is supported (found a mesh)");
+          fail(urdf_file, "link '" + ul->name + "': unknown collision geometry");
       }
       if ((s.size.array() < 0).any() || !s.size.allFinite())
         fail(urdf_file, "link '" + ul->name + "': negative shape size");

@@ -17,6 +17,8 @@ TriangleMesh hand_mesh(const HandModel& hand, const HandState& state) {
       } else if (s.type == ShapeType::kCylinder) {
         m = make_revolution({{0, 0}, {x, 0}, {x, y}, {0, y}}, 16);
         m.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, -0.5f * y)));
+      } else if (s.type == ShapeType::kMesh) {
+        m = *s.mesh;
       } else {
         std::vector<Eigen::Vector2f> profile;
         for (int k = 0; k <= 8; ++k)

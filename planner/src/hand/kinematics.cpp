@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace graspga {
@@ -59,6 +60,12 @@ double shape_lowest_z(const CollisionShape& s, const Eigen::Isometry3d& X) {
     }
     case ShapeType::kSphere:
       return zc - s.size.x();
+    case ShapeType::kMesh: {
+      const Eigen::Vector3d r = R.row(2).transpose();
+      double lo = std::numeric_limits<double>::infinity();
+      for (const auto& v : s.mesh->vertices) lo = std::min(lo, r.dot(v.cast<double>()));
+      return zc + lo;
+    }
   }
   return zc;
 }

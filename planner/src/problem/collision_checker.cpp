@@ -13,6 +13,20 @@ struct CollisionChecker::Impl {
 
 namespace {
 
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_bvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> v;
+  std::vector<fcl::Triangle> t;
+  for (const auto& p : mesh.vertices) v.emplace_back(p.cast<double>());
+  for (const auto& tri : mesh.triangles)
+    t.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
+                   static_cast<std::size_t>(tri[2]));
+  bvh->beginModel();
+  bvh->addSubModel(v, t);
+  bvh->endModel();
+  return bvh;
+}
+
 std::shared_ptr<fcl::CollisionGeometryd> make_shape(const CollisionShape& s) {
   switch (s.type) {
     case ShapeType::kBox:
@@ -21,6 +35,8 @@ std::shared_ptr<fcl::CollisionGeometryd> make_shape(const CollisionShape& s) {
       return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
     case ShapeType::kSphere:
       return std::make_shared<fcl::Sphered>(s.size.x());
+    case ShapeType::kMesh:
+      return make_bvh(*s.mesh);
   }
   return nullptr;
 }
@@ -44,18 +60,7 @@ CollisionChecker::CollisionChecker(const HandModel& hand, const TriangleMesh& me
     : impl_(std::make_unique<Impl>()) {
   impl_->hand = &hand;
   impl_->table = with_table;
-  if (!mesh.empty()) {
-    impl_->object = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    std::vector<fcl::Vector3d> v;
-    std::vector<fcl::Triangle> t;
-    for (const auto& p : mesh.vertices) v.emplace_back(p.cast<double>());
-    for (const auto& tri : mesh.triangles)
-      t.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
-                     static_cast<std::size_t>(tri[2]));
-    impl_->object->beginModel();
-    impl_->object->addSubModel(v, t);
-    impl_->object->endModel();
-  }
+  if (!mesh.empty()) impl_->object = make_bvh(mesh);
   for (const auto& link : hand.links) {
     std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;
     for (const auto& s : link.shapes) shapes.push_back(make_shape(s));

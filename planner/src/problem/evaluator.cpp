@@ -14,22 +14,24 @@ EvalWorkspace Evaluator::make_workspace() const {
   ws.amplitudes = Eigen::VectorXd::Zero(hand_.eigengrasp_count());
   ws.dofs = hand_.eg_origin;
   ws.delta_mm.assign(hand_.contacts.size(), 0.0);
-  ws.nearest_point.assign(hand_.contacts.size(), -1);
+  ws.nearest_O.assign(hand_.contacts.size(), Eigen::Vector3d::Zero());
   ws.potential.assign(hand_.contacts.size(), PotentialContact{});
   return ws;
 }
 
 double Evaluator::contact_quality(EvalWorkspace& ws, double* imbalance, bool potential) const {
   const auto& pts = object_.closest.points();
+  const bool surface = quality_to_surface();
   double sum = 0, wsum = 0;
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   const double r = std::max(object_.radius_m, 1e-3);
   ws.potential_count = 0;
   for (std::size_t i = 0; i < hand_.contacts.size(); ++i) {
     const Eigen::Vector3f c = ws.hand.contact_p_O[i].cast<float>();
-    const int k = object_.closest.nearest(c);
-    ws.nearest_point[i] = k;
-    const Eigen::Vector3d o = pts[static_cast<std::size_t>(k)].cast<double>();
+    const Eigen::Vector3d o =
+        surface ? (params_.exact ? object_.surface.nearest_exact(c) : object_.surface.nearest(c)).cast<double>()
+                : pts[static_cast<std::size_t>(object_.closest.nearest(c))].cast<double>();
+    ws.nearest_O[i] = o;
     const Eigen::Vector3d p = o - c.cast<double>();  // contact -> object
     const double d = p.norm();
     // On the surface (closer than 1 um) the direction is undefined: count it as aligned.

@@ -8,7 +8,14 @@ QualityParams quality_params(const ProblemParams& p) {
   QualityParams q;
   q.collision_clearance_m = p.clearance_m;
   q.potential_friction = p.friction;
+  q.to_surface = p.q_to == QTarget::kSurface;
   return q;
+}
+
+ObjectGeometryParams geometry_params(const ProblemParams& p) {
+  ObjectGeometryParams g;
+  g.surface = p.q_to == QTarget::kSurface;
+  return g;
 }
 
 }  // namespace
@@ -28,6 +35,6 @@ GraspProblem::GraspProblem(HandModel hand, ObjectGeometry object, const ProblemP
       fcl_(hand_, object_.mesh_O, object_.has_table) {}
 
 GraspProblem::GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params)
-    : GraspProblem(std::move(hand), make_object_geometry(model), params) {}
+    : GraspProblem(std::move(hand), make_object_geometry(model, geometry_params(params)), params) {}
 
 }  // namespace graspga

@@ -320,3 +320,192 @@ float SignedDistanceGrid::distance(const Eigen::Vector3f& p) const {
 }
 
 }  // namespace graspga
+
+namespace graspga {
+
+SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin, float h, float band)
+    : exact_band_m_(band) {
+  if (mesh.empty()) return;
+  tri_.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) tri_.push_back({mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]});
+  Eigen::Vector3f lo, hi;
+  bounds(mesh.vertices, lo, hi);
+  spec_ = GridSpec::around(lo, hi, margin, h);
+  // Surface samples at about h / 2 (a barycentric lattice on each triangle), labelled with
+  // their triangle; each cell seeded with the sample nearest its centre.
+  const float spacing = 0.5f * h;
+  std::vector<float> f(spec_.size(), kInf);
+  std::vector<std::int32_t> seed(spec_.size(), -1);
+  std::vector<Eigen::Vector3f> seed_p(spec_.size());
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    const Tri& T = tri_[t];
+    const float edge = std::max({(T.b - T.a).norm(), (T.c - T.b).norm(), (T.a - T.c).norm()});
+    const int n = std::clamp(static_cast<int>(std::ceil(edge / spacing)), 1, 4096);
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const Eigen::Vector3f q = T.a + (T.b - T.a) * (float(i) / n) + (T.c - T.a) * (float(j) / n);
+        const Eigen::Vector3i c = spec_.cell_of(q);
+        const std::size_t k = spec_.linear(c);
+        if (seed[k] < 0 || (q - spec_.centre(c)).squaredNorm() < (seed_p[k] - spec_.centre(c)).squaredNorm()) {
+          seed[k] = static_cast<std::int32_t>(t);
+          seed_p[k] = q;
+          f[k] = 0;
+        }
+      }
+  }
+  // The seeds' positions, by cell, to measure each centre's distance after the transform.
+  std::vector<std::int32_t> label(spec_.size(), -1);
+  for (std::size_t k = 0; k < spec_.size(); ++k)
+    if (seed[k] >= 0) label[k] = static_cast<std::int32_t>(k);
+  edt3d(spec_, f, label);
+  cell_tri_.resize(spec_.size());
+  for (std::size_t k = 0; k < spec_.size(); ++k) cell_tri_[k] = seed[static_cast<std::size_t>(label[k])];
+
+  // Triangles bucketed by their boxes, for gathering the candidates of band cells.
+  const float bucket = 4 * h;
+  const GridSpec buckets = GridSpec::around(lo, hi, bucket, bucket);
+  auto bucket_of = [&](const Eigen::Vector3f& p) {
+    return ((p - buckets.origin) / bucket)
+        .array()
+        .floor()
+        .cast<int>()
+        .max(0)
+        .min((buckets.dims - Eigen::Vector3i::Ones()).array());
+  };
+  std::vector<std::int32_t> b_start(buckets.size() + 1, 0), b_tri;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::int32_t> fill(b_start.begin(), b_start.end() - 1);
+    for (std::size_t t = 0; t < tri_.size(); ++t) {
+      const Tri& T = tri_[t];
+      const Eigen::Vector3i a = bucket_of(T.a.cwiseMin(T.b).cwiseMin(T.c));
+      const Eigen::Vector3i b = bucket_of(T.a.cwiseMax(T.b).cwiseMax(T.c));
+      for (int z = a.z(); z <= b.z(); ++z)
+        for (int y = a.y(); y <= b.y(); ++y)
+          for (int x = a.x(); x <= b.x(); ++x) {
+            const std::size_t k = buckets.linear({x, y, z});
+            if (pass == 0)
+              ++b_start[k + 1];
+            else
+              b_tri[static_cast<std::size_t>(fill[k]++)] = static_cast<std::int32_t>(t);
+          }
+    }
+    if (pass == 0) {
+      for (std::size_t k = 0; k < buckets.size(); ++k) b_start[k + 1] += b_start[k];
+      b_tri.resize(static_cast<std::size_t>(b_start.back()));
+    }
+  }
+  // Band cells: every triangle within d(centre) + sqrt(3) h of the centre can be the nearest
+  // to some point of the cell (|p - centre| <= sqrt(3) h / 2), and no other can.
+  const float slack = std::sqrt(3.f) * h;
+  cand_start_.assign(spec_.size() + 1, 0);
+  std::vector<std::int32_t> stamp(tri_.size(), -1);
+  std::vector<std::pair<float, std::int32_t>> found;
+  for (std::size_t k = 0; k < spec_.size(); ++k) {
+    cand_start_[k + 1] = cand_start_[k];
+    const Eigen::Vector3i c(static_cast<int>(k % static_cast<std::size_t>(spec_.dims.x())),
+                            static_cast<int>((k / static_cast<std::size_t>(spec_.dims.x())) % spec_.dims.y()),
+                            static_cast<int>(k / (static_cast<std::size_t>(spec_.dims.x()) * spec_.dims.y())));
+    const Eigen::Vector3f centre = spec_.centre(c);
+    float d2 = 0;
+    on_triangle(centre, cell_tri_[k], d2);
+    const float upper = std::sqrt(d2);  // a triangle's distance: at least the nearest one's
+    if (upper > band) continue;
+    const float r = upper + slack;
+    const Eigen::Vector3i a = bucket_of(centre - Eigen::Vector3f::Constant(r));
+    const Eigen::Vector3i b = bucket_of(centre + Eigen::Vector3f::Constant(r));
+    found.clear();
+    float best = kInf;
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y)
+        for (int x = a.x(); x <= b.x(); ++x) {
+          const std::size_t bk = buckets.linear({x, y, z});
+          for (std::int32_t j = b_start[bk]; j < b_start[bk + 1]; ++j) {
+            const std::int32_t t = b_tri[static_cast<std::size_t>(j)];
+            if (stamp[static_cast<std::size_t>(t)] == static_cast<std::int32_t>(k)) continue;
+            stamp[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(k);
+            float td2 = 0;
+            on_triangle(centre, t, td2);
+            const float d = std::sqrt(td2);
+            if (d > r) continue;
+            found.emplace_back(d, t);
+            best = std::min(best, d);
+          }
+        }
+    std::sort(found.begin(), found.end());  // nearest first: a query's search ends sooner
+    for (const auto& [d, t] : found) {
+      if (d > best + slack + 1e-6f) break;
+      cand_.push_back(t);
+      cand_d_.push_back(d);
+      ++cand_start_[k + 1];
+    }
+  }
+}
+
+Eigen::Vector3f SurfaceClosestPoint::on_triangle(const Eigen::Vector3f& p, std::int32_t t, float& d2) const {
+  const Tri& T = tri_[static_cast<std::size_t>(t)];
+  const Eigen::Vector3f q = closest_point_on_triangle(p, T.a, T.b, T.c);
+  d2 = (q - p).squaredNorm();
+  return q;
+}
+
+double SurfaceClosestPoint::mean_candidates() const {
+  std::size_t cells = 0;
+  for (std::size_t k = 0; k + 1 < cand_start_.size(); ++k) cells += cand_start_[k + 1] > cand_start_[k];
+  return cells ? static_cast<double>(cand_.size()) / static_cast<double>(cells) : 0.0;
+}
+
+Eigen::Vector3f SurfaceClosestPoint::nearest(const Eigen::Vector3f& p) const {
+  const Eigen::Vector3f u = (p - spec_.origin) / spec_.cell_m;
+  const bool inside = (u.array() >= -0.5f).all() && (u.array() <= spec_.dims.cast<float>().array() - 0.5f).all();
+  const Eigen::Vector3i c = spec_.cell_of(p);
+  const std::size_t k = spec_.linear(c);
+  Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
+  float best = kInf;
+  if (inside && cand_start_[k] < cand_start_[k + 1]) {
+    // Candidates by their distance to the centre, ascending: a triangle at d from the centre
+    // is at least d - |p - centre| from p, so the search ends once that exceeds the best.
+    const float off = (p - spec_.centre(c)).norm();
+    for (std::int32_t j = cand_start_[k]; j < cand_start_[k + 1]; ++j) {
+      const float lower = cand_d_[static_cast<std::size_t>(j)] - off;
+      if (lower > 0 && lower * lower > best) break;
+      float d2 = 0;
+      const Eigen::Vector3f q = on_triangle(p, cand_[static_cast<std::size_t>(j)], d2);
+      if (d2 < best) {
+        best = d2;
+        best_q = q;
+      }
+    }
+    return best_q;
+  }
+  best_q = on_triangle(p, cell_tri_[k], best);
+  static const int nb[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const auto& o : nb) {
+    const Eigen::Vector3i n = c + Eigen::Vector3i(o[0], o[1], o[2]);
+    if ((n.array() < 0).any() || (n.array() >= spec_.dims.array()).any()) continue;
+    const std::int32_t t = cell_tri_[spec_.linear(n)];
+    if (t == cell_tri_[k]) continue;
+    float d2 = 0;
+    const Eigen::Vector3f q = on_triangle(p, t, d2);
+    if (d2 < best) {
+      best = d2;
+      best_q = q;
+    }
+  }
+  return best_q;
+}
+
+Eigen::Vector3f SurfaceClosestPoint::nearest_exact(const Eigen::Vector3f& p) const {
+  Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
+  float best = kInf;
+  for (std::size_t t = 0; t < tri_.size(); ++t) {
+    float d2 = 0;
+    const Eigen::Vector3f q = on_triangle(p, static_cast<std::int32_t>(t), d2);
+    if (d2 < best) {
+      best = d2;
+      best_q = q;
+    }
+  }
+  return best_q;
+}
+
+}  // namespace graspga

@@ -59,6 +59,12 @@ bool ply_has_faces(const std::string& path);
 /// `n` points on the surface, area-weighted, from a seeded generator.
 std::vector<Eigen::Vector3f> sample_surface(const TriangleMesh& mesh, std::size_t n, std::uint64_t seed);
 
+/// The point of triangle abc nearest to p (exact, by Voronoi regions).
+Eigen::Vector3f closest_point_on_triangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                          const Eigen::Vector3f& c);
+/// The point of `mesh`'s surface nearest to p, by brute force over every triangle (NaN for
+/// an empty mesh): exact, for one-off queries and as the reference in tests.
+Eigen::Vector3f closest_point_on_mesh(const Eigen::Vector3f& p, const TriangleMesh& mesh);
 /// Squared distance from a point to a triangle (exact, Ericson's region test).
 float point_triangle_distance2(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
                                const Eigen::Vector3f& c);

@@ -7,19 +7,24 @@
 /// L a link frame.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "graspga/core/mesh.hpp"
+
 namespace graspga {
 
-enum class ShapeType { kBox, kCylinder, kSphere };
+enum class ShapeType { kBox, kCylinder, kSphere, kMesh };
 
-/// A collision primitive in its link's frame. Box: `size` = full side lengths; cylinder:
-/// (radius, length, 0) along its local z; sphere: (radius, 0, 0).
+/// A collision shape in its link's frame. Box: `size` = full side lengths; cylinder:
+/// (radius, length, 0) along its local z; sphere: (radius, 0, 0); mesh: `mesh` in the shape's
+/// frame S, metres (the URDF's scale applied), `size` its box's side lengths.
 struct CollisionShape {
   ShapeType type = ShapeType::kBox;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const TriangleMesh> mesh;  ///< kMesh only; shared by copies of the hand
 };
 
 /// A group of neighbouring collision samples with a bounding sphere: the collision test

@@ -41,6 +41,9 @@ template <>
 const std::vector<std::pair<std::string, SpaceKind>>& enum_names<SpaceKind>();
 template <>
 const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>();
+enum class QTarget;
+template <>
+const std::vector<std::pair<std::string, QTarget>>& enum_names<QTarget>();
 
 /// The name of an enum value ("ga", "closure", ...).
 template <class E>
@@ -67,8 +70,15 @@ E parse_enum(const std::string& name, const std::string& what) {
 }
 
 /// The planning problem built from an object model and a hand (GraspProblem).
+/// What Q's nearest points are taken from.
+enum class QTarget {
+  kSurface,  ///< the object's mesh surface (the simulator's energy); its points when it has no mesh
+  kPoints,   ///< the object's points (cloud-to-hand distances)
+};
+
 struct ProblemParams {
   SpaceKind space = SpaceKind::kAuto;
+  QTarget q_to = QTarget::kPoints;
   /// Distance the hand keeps from the object model and the table while searching and
   /// closing. It absorbs the distance grid's error (about 1 mm, kGridClearanceM) and some of
   /// the model's.
@@ -77,7 +87,7 @@ struct ProblemParams {
   /// space (objective closure) and of the closed grasp's wrench space alike.
   double friction = 1.0;
   bool operator==(const ProblemParams& o) const {
-    return space == o.space && clearance_m == o.clearance_m && friction == o.friction;
+    return space == o.space && q_to == o.q_to && clearance_m == o.clearance_m && friction == o.friction;
   }
 };
 
@@ -180,6 +190,9 @@ struct PlannerParams {
 template <class V>
 void visit(V& v, ProblemParams& p) {
   v.choice("space", p.space, "search space: paper (Table I ranges, mm) or auto (scaled to the object)");
+  v.choice("q-to", p.q_to,
+           "Q's nearest points: surface (the object's mesh, as the simulator measures) or points (the object's "
+           "cloud)");
   v.length("clearance", p.clearance_m,
            "distance the hand keeps from the object model and the table while searching "
            "and closing, mm (absorbs the distance grid's error)",

@@ -32,6 +32,13 @@ struct QualityParams {
   double collision_clearance_m = kGridClearanceM;
   /// Coulomb coefficient of the potential wrench space (Evaluation::potential_epsilon).
   double potential_friction = 1.0;
+  /// Where Q's nearest points come from: the object's mesh surface (its closest-point field;
+  /// the simulator's energy) when the object has one, else its points (cloud-to-hand
+  /// distances, the design's original Q).
+  bool to_surface = false;
+  /// With to_surface: exact closest points by brute force over the mesh (graspga score: one
+  /// grasp, not a search).
+  bool exact = false;
 };
 
 /// What an evaluation computes beyond Q and collision; each costs nothing when off.
@@ -45,7 +52,7 @@ struct EvalWorkspace {
   HandState hand;
   Eigen::VectorXd amplitudes, dofs;
   std::vector<double> delta_mm;             ///< per-contact terms of the last evaluation
-  std::vector<int> nearest_point;           ///< per-contact nearest object point index
+  std::vector<Eigen::Vector3d> nearest_O;   ///< per-contact nearest object point (O, metres)
   std::vector<PotentialContact> potential;  ///< the near, facing contacts of the last evaluation
   int potential_count = 0;
 };
@@ -91,6 +98,8 @@ class Evaluator {
   const ObjectGeometry& object() const { return object_; }
   const SearchSpace& space() const { return space_; }
   const QualityParams& params() const { return params_; }
+  /// True when Q measures to the mesh's surface (to_surface and a mesh), false: to the points.
+  bool quality_to_surface() const { return params_.to_surface && !object_.surface.empty(); }
 
  private:
   double contact_quality(EvalWorkspace& ws, double* imbalance, bool potential) const;

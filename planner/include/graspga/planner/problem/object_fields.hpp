@@ -56,6 +56,44 @@ class ClosestPointGrid {
   std::vector<std::int32_t> bucket_start_, bucket_points_;
 };
 
+/// The nearest point of a mesh's surface, for Q (the simulator's energy measures to the exact
+/// closest point of the object's mesh, reference-facts section 1). A grid of `cell_m` cells
+/// reaching `margin_m` beyond the mesh's box. Cells whose centre is within `exact_band_m` of
+/// the surface hold every triangle that can be nearest to a point of the cell (those within
+/// d(centre) + sqrt(3) h of the centre): there the answer is exact. Farther cells hold the
+/// triangle nearest their centre (from a distance transform of surface samples) and a query
+/// takes the best of its cell's and the 6 face neighbours' triangles: a point of that surface,
+/// at most sqrt(3) h + the sample spacing farther than the nearest (bench_evaluation measures
+/// the error). Outside the grid a query is clamped to the boundary cell (approximate too).
+class SurfaceClosestPoint {
+ public:
+  SurfaceClosestPoint() = default;
+  SurfaceClosestPoint(const TriangleMesh& mesh, float margin_m, float cell_m, float exact_band_m = 0.02f);
+  bool empty() const { return tri_.empty(); }
+  /// A point on the surface nearest to p (exact near the surface, see above). Does not allocate.
+  Eigen::Vector3f nearest(const Eigen::Vector3f& p) const;
+  /// The exact nearest point by brute force over all triangles (for scoring one grasp).
+  Eigen::Vector3f nearest_exact(const Eigen::Vector3f& p) const;
+  const GridSpec& spec() const { return spec_; }
+  float exact_band_m() const { return exact_band_m_; }
+  std::size_t triangle_count() const { return tri_.size(); }
+  /// Mean number of candidate triangles per band cell (what a query near the surface tests).
+  double mean_candidates() const;
+
+ private:
+  struct Tri {
+    Eigen::Vector3f a, b, c;
+  };
+  Eigen::Vector3f on_triangle(const Eigen::Vector3f& p, std::int32_t t, float& d2) const;
+  GridSpec spec_;
+  std::vector<Tri> tri_;
+  std::vector<std::int32_t> cell_tri_;  ///< per cell: the triangle nearest its centre
+  /// Band cells: CSR lists of candidate triangles; start[k] == start[k + 1] outside the band.
+  std::vector<std::int32_t> cand_start_, cand_;
+  std::vector<float> cand_d_;  ///< each candidate's distance to its cell's centre (ascending per cell)
+  float exact_band_m_ = 0;
+};
+
 /// Signed distance to a closed mesh (negative inside), sampled at cell centres and
 /// interpolated trilinearly. Inside/outside by ray parity along z; distances to the mesh
 /// surface sampled at h/2 spacing, so values are within about h of the truth near the surface.

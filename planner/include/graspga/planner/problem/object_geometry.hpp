@@ -21,6 +21,11 @@ struct ObjectGeometryParams {
   float closest_point_margin_m = 0.12f;
   float sdf_cell_m = 0.003f;
   float sdf_margin_m = 0.03f;
+  /// Q to the mesh's surface (SurfaceClosestPoint, built when there is a mesh): cells and
+  /// the band in which its answer is exact.
+  bool surface = true;
+  float surface_cell_m = 0.003f;
+  float surface_exact_band_m = 0.015f;
 };
 
 /// The object in its frame O (table plane z = 0), with the grids built from it. Inferred
@@ -29,6 +34,7 @@ struct ObjectGeometry {
   std::vector<Eigen::Vector3f> points_O;
   TriangleMesh mesh_O;
   ClosestPointGrid closest;
+  SurfaceClosestPoint surface;  ///< empty without a mesh (or with ObjectGeometryParams::surface off)
   SignedDistanceGrid sdf;
   Eigen::Vector3d extent_O_m{0, 0, 0};
   double radius_m = 0;

@@ -1,0 +1,25 @@
+#pragma once
+// `graspga score OBJECT --hand H --pose ... --dofs ...`: score one given grasp on an object.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace graspga::app {
+
+struct ScoreOptions {
+  std::string object;
+  std::string hand = "barrett";
+  std::vector<double> pose;  // x, y, z (m), qw, qx, qy, qz
+  std::vector<double> dofs;  // radians (or metres for prismatic DOFs)
+  std::string from;          // grasps.json
+  int index = 0;
+  bool table = false;
+  bool json = false;
+  bool points = false;
+  double friction = 1.0;
+};
+
+void add_score_command(CLI::App& app, ScoreOptions& o);
+int run_score(const ScoreOptions& o);
+
+}  // namespace graspga::app
