@@ -128,6 +128,16 @@ int main(int argc, char** argv) {
                                       "how rare grasps that hold are: random collision-free pregrasps on each true "
                                       "mesh, executed as the planner does (20 mm standoff, approach, auto-grasp)");
   holdable->add_option("--samples", samples, "random pregrasps per hand and object")->capture_default_str();
+  std::string cyl_evals = "87000,1000000";
+  int cyl_threads = 1;
+  auto* cylinder = app.add_subcommand(
+      "cylinder",
+      "the paper's mode (Q, Table I space, 1 mm clearance) with the Barrett on the simulator's 70 x 120 mm capped "
+      "cylinder, all-round (its mesh, on the table) and as a single view (generated depth frame, pipeline): GA and "
+      "the simulator's annealing at equal evaluations, seeds 1..runs");
+  cylinder->add_option("--evaluations", cyl_evals, "comma-separated budgets")->capture_default_str();
+  cylinder->add_option("--runs", runs, "seeds per budget")->capture_default_str();
+  cylinder->add_option("--run-threads", cyl_threads, "evaluation threads of each run (timed)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -230,6 +240,60 @@ int main(int argc, char** argv) {
     cv::imwrite(out + "/table3.png", img);
   }
 
+  if (cylinder->parsed()) {
+    const HandModel hand = load_hand(hand_file("barrett"));
+    // All-round: the mesh itself on the table (z = 0), Q to its surface; single view: the
+    // pipeline's model of a generated frame (mirror completion, hull), Q to that surface.
+    ObjectCase round;
+    const TriangleMesh mesh = scenegen::make_sample_object("cylinder");
+    round.geometry = make_object_geometry(sample_surface(mesh, 6000, 1), mesh);
+    const std::vector<std::pair<std::string, const ObjectCase*>> views{{"all-round", &round},
+                                                                       {"single-view", &object_case("cylinder")}};
+    std::vector<std::int64_t> budgets;
+    for (std::size_t a = 0, b; a < cyl_evals.size(); a = b + 1) {
+      b = cyl_evals.find(',', a);
+      if (b == std::string::npos) b = cyl_evals.size();
+      budgets.push_back(std::stoll(cyl_evals.substr(a, b - a)));
+    }
+    std::ofstream csv(out + "/cylinder.csv");
+    csv << "view,planner,evaluations,seed,best_q_mm,seconds,threads\n";
+    for (const auto& [vname, oc] : views) {
+      const GraspProblem problem(hand, oc->geometry, paper_problem());
+      for (const std::int64_t evals : budgets)
+        for (const OptimizerKind planner : {OptimizerKind::kGa, OptimizerKind::kSa}) {
+          std::vector<double> q, secs;
+          for (int r = 0; r < runs; ++r) {
+            GraspObjective objective(problem.evaluator(), cyl_threads);
+            Termination stop;
+            stop.max_evaluations = evals;
+            const auto a = std::chrono::steady_clock::now();
+            const OptimizerResult res =
+                make_optimizer(planner, {})->run(objective, stop, static_cast<std::uint64_t>(r + 1));
+            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+            std::vector<Candidate> list = res.best_list;
+            list.push_back(res.best);
+            const PregraspSelection sel =
+                select_pregrasps(problem.evaluator(), problem.collision_checker(), list, list.size());
+            const double best = sel.pregrasps.empty() ? std::nan("") : sel.pregrasps[0].q_mm;
+            q.push_back(best);
+            secs.push_back(s);
+            csv << vname << ',' << enum_name(planner) << ',' << evals << ',' << r + 1 << ',' << best << ',' << s << ','
+                << cyl_threads << '\n';
+          }
+          auto median = [](std::vector<double> v) {
+            std::sort(v.begin(), v.end());
+            return v.empty()      ? std::nan("")
+                   : v.size() % 2 ? v[v.size() / 2]
+                                  : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+          };
+          std::printf("cylinder %s %s %lld evaluations: median best Q %.2f mm (runs:", vname.c_str(),
+                      enum_name(planner).c_str(), static_cast<long long>(evals), median(q));
+          for (double x : q) std::printf(" %.2f", x);
+          std::printf("), median %.2f s per run on %d thread(s)\n", median(secs), cyl_threads);
+          std::fflush(stdout);
+        }
+    }
+  }
   if (fig6->parsed()) {
     std::ofstream csv(out + "/fig6.csv");
     csv << "hand,object,runs_with_a_result,generations,mean_best_q_mm,best_q_mm,fcl_rejected_of_examined\n";

@@ -5,7 +5,7 @@ name: barrett
 urdf: barrett.urdf
 base_link: palm
 notes: >-
-  Barrett BH8-262, 4 DOF, 2 eigengrasps, 19 virtual contacts.
+  Barrett BH8-262 as the paper's simulator models it (reference-facts section 3), 4 DOF, 2 eigengrasps, 19 virtual contacts.
 approach:
   position: [0, 0, 0]
   direction: [0, 0, 1]
@@ -15,8 +15,8 @@ dofs:
     limits: [0, 3.14159265359]
     close: 0
     joints:
-      - {joint: f1_spread, ratio: 0.5, offset: 0}
-      - {joint: f2_spread, ratio: 0.5, offset: 0}
+      - {joint: f1_spread, ratio: 1, offset: 0}
+      - {joint: f2_spread, ratio: 1, offset: 0}
   - name: f1_flex
     limits: [0, 2.51327412287]
     close: 1
@@ -42,27 +42,27 @@ eigengrasps:
   origin: [1.13, 0.79, 0.79, 0.79]
   vectors:
     - [1, 0, 0, 0]  # EG0 spread
-    - [0, 1, 1, 1]  # EG1 close all fingers
+    - [0, 0.57735026919, 0.57735026919, 0.57735026919]  # EG1 close all fingers (unit norm)
   amplitude_limits:
     - [-4, 4]
     - [-4, 4]
 contacts:  # position and outward normal in the link's frame
-  - {link: palm, position: [-0.02, -0.01, 0], normal: [0, 0, 1]}
-  - {link: palm, position: [-0.02, 0.01, 0], normal: [0, 0, 1]}
-  - {link: palm, position: [0.02, -0.01, 0], normal: [0, 0, 1]}
-  - {link: palm, position: [0.02, 0.01, 0], normal: [0, 0, 1]}
-  - {link: f1_proximal, position: [0, -0.0101, 0.017], normal: [0, -1, 0]}
-  - {link: f1_proximal, position: [0, -0.0101, 0.052], normal: [0, -1, 0]}
-  - {link: f1_distal, position: [0, -0.0091, 0.008], normal: [0, -1, 0]}
-  - {link: f1_distal, position: [0, -0.0091, 0.042], normal: [0, -1, 0]}
-  - {link: f1_distal, position: [0, -0.006, 0.054], normal: [0, -0.743144825477, 0.669130606359]}
-  - {link: f2_proximal, position: [0, -0.0101, 0.017], normal: [0, -1, 0]}
-  - {link: f2_proximal, position: [0, -0.0101, 0.052], normal: [0, -1, 0]}
-  - {link: f2_distal, position: [0, -0.0091, 0.008], normal: [0, -1, 0]}
-  - {link: f2_distal, position: [0, -0.0091, 0.042], normal: [0, -1, 0]}
-  - {link: f2_distal, position: [0, -0.006, 0.054], normal: [0, -0.743144825477, 0.669130606359]}
-  - {link: f3_proximal, position: [0, 0.0101, 0.017], normal: [0, 1, 0]}
-  - {link: f3_proximal, position: [0, 0.0101, 0.052], normal: [0, 1, 0]}
-  - {link: f3_distal, position: [0, 0.0091, 0.008], normal: [0, 1, 0]}
-  - {link: f3_distal, position: [0, 0.0091, 0.042], normal: [0, 1, 0]}
-  - {link: f3_distal, position: [0, 0.006, 0.054], normal: [0, 0.743144825477, 0.669130606359]}
+  - {link: palm, position: [-0.02, -0.01036, 0], normal: [0, 0, 1]}
+  - {link: palm, position: [0.02, -0.01036, 0], normal: [0, 0, 1]}
+  - {link: palm, position: [-0.02, 0.00964, 0], normal: [0, 0, 1]}
+  - {link: palm, position: [0.02, 0.00964, 0], normal: [0, 0, 1]}
+  - {link: f1_proximal, position: [0, -0.0148, 0.01865], normal: [0, -0.998970569791, 0.0453629881293]}
+  - {link: f1_proximal, position: [0, -0.0132, 0.05245], normal: [0, -0.998970569791, 0.0453629881293]}
+  - {link: f1_distal, position: [0, -0.01073, 0.0138], normal: [0, -1, 0]}
+  - {link: f1_distal, position: [0, -0.01073, 0.0485], normal: [0, -1, 0]}
+  - {link: f1_distal, position: [0, -0.0097, 0.056], normal: [0, -0.707106781187, 0.707106781187]}
+  - {link: f2_proximal, position: [0, -0.0148, 0.01865], normal: [0, -0.998970569791, 0.0453629881293]}
+  - {link: f2_proximal, position: [0, -0.0132, 0.05245], normal: [0, -0.998970569791, 0.0453629881293]}
+  - {link: f2_distal, position: [0, -0.01073, 0.0138], normal: [0, -1, 0]}
+  - {link: f2_distal, position: [0, -0.01073, 0.0485], normal: [0, -1, 0]}
+  - {link: f2_distal, position: [0, -0.0097, 0.056], normal: [0, -0.707106781187, 0.707106781187]}
+  - {link: f3_proximal, position: [0, -0.0148, 0.01865], normal: [0, -0.998970569791, 0.0453629881293]}
+  - {link: f3_proximal, position: [0, -0.0132, 0.05245], normal: [0, -0.998970569791, 0.0453629881293]}
+  - {link: f3_distal, position: [0, -0.01073, 0.0138], normal: [0, -1, 0]}
+  - {link: f3_distal, position: [0, -0.01073, 0.0485], normal: [0, -1, 0]}
+  - {link: f3_distal, position: [0, -0.0097, 0.056], normal: [0, -0.623879596709, 0.781520472419]}

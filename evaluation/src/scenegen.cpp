@@ -47,10 +47,13 @@ TriangleMesh make_sample_object(const std::string& name) {
         {V(0, 0), V(0.045f, 0), V(0.05f, 0.006f), V(0.075f, 0.018f), V(0.073f, 0.02f), V(0.048f, 0.01f), V(0, 0.008f)},
         64);
   if (name == "toothpaste") return make_box(0.19f, 0.045f, 0.04f);
+  if (name == "cylinder")  // the simulator's test object: 70 mm across, 120 mm tall, capped, 128 segments
+    return make_revolution({V(0, 0), V(0.035f, 0), V(0.035f, 0.12f), V(0, 0.12f)}, 128);
   if (name == "bottle")  // 70 mm body, shoulder, 26 mm neck, 240 mm tall
     return make_revolution(
         {V(0, 0), V(0.035f, 0), V(0.035f, 0.15f), V(0.03f, 0.18f), V(0.014f, 0.2f), V(0.013f, 0.24f), V(0, 0.24f)}, 48);
-  throw Error(ErrorKind::kUsage, "unknown sample object '" + name + "' (expected glass, saucer, toothpaste or bottle)");
+  throw Error(ErrorKind::kUsage,
+              "unknown sample object '" + name + "' (expected glass, saucer, toothpaste, bottle or cylinder)");
 }
 
 namespace {

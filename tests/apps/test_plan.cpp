@@ -231,11 +231,12 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
 }
 
 TEST(Plan, WarningsArePrintedAndWritten) {
-  // The bundled mixed sample's saucer (object 0): without the escalation none of its grasps
-  // holds on the model (tests/planner/test_plan.cpp has the library's side).
+  // The bundled mixed sample's saucer (object 0) at a friction of 0.2 (glass or metal on
+  // metal): without the escalation none of its grasps holds on the model
+  // (tests/planner/test_plan.cpp has the library's side).
   const std::string mixed = std::string(GRASPGA_SOURCE_DIR) + "/data/samples/mixed/depth.png";
   const std::string out = test::temp_dir("plan_warn");
-  const Result r = graspga("plan " + mixed + " --object 0 --escalate-below 0 --out " + out);
+  const Result r = graspga("plan " + mixed + " --object 0 --escalate-below 0 --friction 0.2 --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;  // grasps were found: not an error
   const auto j = load(out + "/grasps.json");
   EXPECT_EQ(j["status"], "none_hold");

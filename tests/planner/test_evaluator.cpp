@@ -198,13 +198,14 @@ TEST(Collision, HandInsideABoxCollides) {
 TEST(Collision, HandAboveTheTableIsFree) {
   BarrettScene s;
   const Eigen::VectorXd open = Eigen::VectorXd::Zero(4);
-  // Open, the fingers reach 70 cos 5 + 55 cos 45 = 108.6 mm below the palm face (and their
-  // boxes a few mm more): 16 cm up leaves about 5 cm of clearance.
+  // Open, the fingers lie nearly flat (5 deg from the palm plane, the distal links 40 deg
+  // further): the tips reach 70 sin 5 + 55 sin 45 = 45 mm below the palm face, their inner
+  // faces about 10 mm more. 16 cm up leaves a wide clearance.
   const Evaluation e = s.at({0.3, 0.3, 0.16}, open);
   EXPECT_FALSE(e.collides);
   EXPECT_FALSE(s.fcl.check(s.ws.hand).any());
-  // Lowered by 6 cm, the fingertips go about 1 cm into the table.
-  const Evaluation low = s.at({0.3, 0.3, 0.10}, open);
+  // At 4.5 cm, the fingertips go about 1 cm into the table.
+  const Evaluation low = s.at({0.3, 0.3, 0.045}, open);
   EXPECT_TRUE(low.collides);
   EXPECT_TRUE(low.table_collision);
   EXPECT_GT(low.penetration_mm, 3.0);

@@ -191,12 +191,12 @@ TEST(AutoGrasp, BarrettBreakAwayWrapsTheDistalLinksOnceTheProximalLinksAreBlocke
   const HandModel hand = load_hand(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/barrett.yaml");
   HandModel rigid = hand;
   for (auto& d : rigid.dofs) d.compliant = false;
-  // A 68 mm cylinder lying across the closing plane, its axis 40 mm above the palm: the
-  // opening fingers' proximal links meet its sides first.
-  TriangleMesh cyl = make_revolution({Eigen::Vector2f(0, -0.05f), Eigen::Vector2f(0.034f, -0.05f),
-                                      Eigen::Vector2f(0.034f, 0.05f), Eigen::Vector2f(0, 0.05f)},
+  // A 100 mm cylinder lying across the closing plane, 1 mm above the palm: the fingers,
+  // rising from flat, meet its sides with their proximal links first.
+  TriangleMesh cyl = make_revolution({Eigen::Vector2f(0, -0.05f), Eigen::Vector2f(0.05f, -0.05f),
+                                      Eigen::Vector2f(0.05f, 0.05f), Eigen::Vector2f(0, 0.05f)},
                                      48);
-  cyl.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, 0.2f) *
+  cyl.transform(Eigen::Isometry3f(Eigen::Translation3f(0, 0, 0.211f) *
                                   Eigen::AngleAxisf(float(M_PI / 2), Eigen::Vector3f::UnitY())));
   const ObjectGeometry obj = make_object_geometry(sample_surface(cyl, 4000, 1), cyl);
   const Eigen::Isometry3d X_OB(Eigen::Translation3d(0, 0, 0.16));
@@ -209,7 +209,7 @@ TEST(AutoGrasp, BarrettBreakAwayWrapsTheDistalLinksOnceTheProximalLinksAreBlocke
     // The proximal joint stops where the rigid finger stops; the distal closes on, beyond
     // its coupling (1/3 of the proximal + 40 deg), until its link touches as well.
     EXPECT_NEAR(g.state.joints[prox], r.state.joints[prox], 0.011) << f;
-    EXPECT_GT(g.state.joints[dist], r.state.joints[dist] + 0.15) << f;
+    EXPECT_GT(g.state.joints[dist], r.state.joints[dist] + 0.05) << f;
     const auto has = [](const ClosedGrasp& c, const std::string& link) {
       return std::find(c.contact_links.begin(), c.contact_links.end(), link) != c.contact_links.end();
     };

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <regex>
 
@@ -53,6 +54,9 @@ std::string broken_copy(const std::string& tag, const std::string& file, const s
     }
     std::ofstream(dir + "/" + f) << text;
   }
+  // The link meshes the URDF names, relative to it.
+  std::filesystem::copy(std::string(GRASPGA_SOURCE_DIR) + "/data/hands/barrett", dir + "/barrett",
+                        std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
   return dir + "/barrett.yaml";
 }
 
@@ -78,11 +82,11 @@ TEST(Hands, NonFiniteNumbersAndZeroVectorsAreRefused) {
   expect_load_error(broken_copy("nan_limit", "barrett.yaml", "limits: [0, 3.14159265359]", "limits: [0, .nan]"),
                     "dof 'spread': a limit is not a finite number");
   expect_load_error(
-      broken_copy("inf_ratio", "barrett.yaml", "{joint: f1_spread, ratio: 0.5,", "{joint: f1_spread, ratio: .inf,"),
+      broken_copy("inf_ratio", "barrett.yaml", "{joint: f1_spread, ratio: 1,", "{joint: f1_spread, ratio: .inf,"),
       "the ratio or offset of joint 'f1_spread'");
   expect_load_error(broken_copy("zero_approach", "barrett.yaml", "direction: [0, 0, 1]", "direction: [0, 0, 0]"),
                     "approach.direction must be a non-zero vector");
-  expect_load_error(broken_copy("nan_contact", "barrett.yaml", "{link: palm, position: [-0.02, -0.01, 0]",
+  expect_load_error(broken_copy("nan_contact", "barrett.yaml", "{link: palm, position: [-0.02, -0.01036, 0]",
                                 "{link: palm, position: [-0.02, .nan, 0]"),
                     "contact position: not finite");
   // (A NaN in the URDF never reaches the hand: liburdfdom drops the element, and --check then
@@ -116,21 +120,30 @@ TEST(Kinematics, BarrettFingertipsMatchHandComputedPoses) {
   dofs << spread, d1, 0.0, 0.0;
   forward_kinematics(h, Eigen::Isometry3d::Identity(), dofs, s);
   const double D = M_PI / 180;
-  // Thumb F3 (d = 0): proximal at 5 deg, distal 40 deg further, flexing towards +y.
+  // The simulator's kinematics (reference-facts section 3): the proximal angle d + 5 deg is
+  // measured from the palm plane (flat, pointing outward from the palm centre, at d = 0;
+  // closing lifts the finger towards +z), the distal d / 3 + 40 deg further.
+  // Thumb F3 (d = 0): outward is -y.
   const Eigen::Vector3d f3_base(0, -0.05, -0.001);
-  const Eigen::Vector3d f3_tip = f3_base + 0.07 * Eigen::Vector3d(0, std::sin(5 * D), std::cos(5 * D)) +
-                                 0.055 * Eigen::Vector3d(0, std::sin(45 * D), std::cos(45 * D));
+  const Eigen::Vector3d f3_tip = f3_base + 0.07 * Eigen::Vector3d(0, -std::cos(5 * D), std::sin(5 * D)) +
+                                 0.055 * Eigen::Vector3d(0, -std::cos(45 * D), std::sin(45 * D));
   const Eigen::Vector3d got = s.X_OL[h.link_index("f3_distal")] * Eigen::Vector3d(0, 0, 0.055);
   EXPECT_LT((got - f3_tip).norm(), 1e-6) << got.transpose() << " vs " << f3_tip.transpose();
-  // F1: spread joint turns the 50 mm arm by spread / 2 away from F2; then flexion d1 (+5 deg)
-  // and the distal at d1 / 3 + 40 deg, towards the palm centre.
-  const double a = spread / 2, q1 = d1 + 5 * D, q2 = q1 + d1 / 3 + 40 * D;
+  // F1: the spread turns its 50 mm arm by the full spread away from F2 (ratio 1); then the
+  // flexion d1 (+5 deg) and the distal at d1 / 3 + 40 deg more.
+  const double a = spread, q1 = d1 + 5 * D, q2 = q1 + d1 / 3 + 40 * D;
   const Eigen::Vector3d f1_joint(0.025 + 0.05 * std::sin(a), 0.05 * std::cos(a), -0.001);
-  const Eigen::Vector3d inward(-std::sin(a), -std::cos(a), 0);  // the arm direction reversed
-  const Eigen::Vector3d f1_tip = f1_joint + 0.07 * (std::sin(q1) * inward + std::cos(q1) * Eigen::Vector3d::UnitZ()) +
-                                 0.055 * (std::sin(q2) * inward + std::cos(q2) * Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d outward(std::sin(a), std::cos(a), 0);  // along the arm
+  const Eigen::Vector3d f1_tip = f1_joint + 0.07 * (std::cos(q1) * outward + std::sin(q1) * Eigen::Vector3d::UnitZ()) +
+                                 0.055 * (std::cos(q2) * outward + std::sin(q2) * Eigen::Vector3d::UnitZ());
   const Eigen::Vector3d got1 = s.X_OL[h.link_index("f1_distal")] * Eigen::Vector3d(0, 0, 0.055);
   EXPECT_LT((got1 - f1_tip).norm(), 1e-6) << got1.transpose() << " vs " << f1_tip.transpose();
+  // At 180 deg of spread F1 stands beside the thumb, on the same side of the palm.
+  dofs << M_PI, 0.0, 0.0, 0.0;
+  forward_kinematics(h, Eigen::Isometry3d::Identity(), dofs, s);
+  const Eigen::Vector3d f1_at_180 = s.X_OL[h.link_index("f1_proximal")].translation();
+  EXPECT_LT((f1_at_180 - Eigen::Vector3d(0.025, -0.05, -0.001)).norm(), 1e-9) << f1_at_180.transpose();
+  dofs << spread, d1, 0.0, 0.0;
   // A base pose moves everything rigidly.
   Eigen::Isometry3d X =
       Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());

@@ -82,13 +82,16 @@ TEST(Plan, ThePaperPresetRanksByQAndClosesWhereTheSearchLeftTheHand) {
 
 TEST(Plan, SaysWhenNoGraspHoldsOrTheBestIsWeak) {
   // The bundled mixed sample: object 0 is the saucer (22 mm tall), which the Barrett barely
-  // holds; object 3 is the glass, which it does.
+  // holds at a friction of 0.5; object 3 is the glass, which it does.
   TargetSelector saucer;
   saucer.mode = TargetSelector::Mode::kIndex;
   saucer.index = 0;
   const Perceived3 mixed = perceive_file(sample_path("mixed"), saucer);
-  const GraspProblem problem(hand("barrett"), mixed.model, ProblemParams{});
+  ProblemParams slippery;
+  slippery.friction = 0.5;
+  const GraspProblem problem(hand("barrett"), mixed.model, slippery);
   PlannerParams params;
+  params.problem = slippery;
   params.escalation.below = 0;  // without the escalation none of the saucer's grasps holds
   PlanResult r = plan(problem, params);
   ASSERT_EQ(r.grasps.size(), 5u);
@@ -99,6 +102,7 @@ TEST(Plan, SaysWhenNoGraspHoldsOrTheBestIsWeak) {
   EXPECT_TRUE(std::none_of(r.grasps.begin(), r.grasps.end(), holds));
   // With it (the default) the best grasp holds on the model, but weakly: that is said too.
   params = PlannerParams{};
+  params.problem = slippery;
   r = plan(problem, params);
   EXPECT_TRUE(r.escalated);
   EXPECT_EQ(r.status, PlanStatus::kWeak);

@@ -78,8 +78,8 @@ void diagnose(const GraspProblem& problem, const PlannerParams& params, PlanResu
   const double height = problem.object().extent_O_m.z();
   const std::string others = other_hands(problem.hand().name);
   const std::string hint = height < 0.03 ? "; the object is " + mm(height) +
-                                               " mm tall, and flat objects are often beyond a hand (the bundled "
-                                               "Barrett's open fingertips point inwards): try --hand " +
+                                               " mm tall, and flat objects are often beyond a hand (fingers "
+                                               "must reach under its rim without touching the table): try --hand " +
                                                others
                                          : "; try a larger budget (--evaluations), another --seed, or --hand " + others;
   if (none_hold) {
