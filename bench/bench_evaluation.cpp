@@ -213,6 +213,14 @@ void build_grids(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(make_object_geometry(pts, glass));
 }
 
+/// The surface closest-point field alone (part of build_grids).
+void build_surface_field(benchmark::State& state) {
+  const TriangleMesh& glass = pipeline_glass();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(SurfaceClosestPoint(glass, 0.12f, 0.003f, static_cast<float>(state.range(0)) * 1e-3f));
+  state.counters["triangles"] = static_cast<double>(glass.triangles.size());
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(evaluate, barrett_near, std::string("barrett"), true)->Arg(5000)->Arg(1000)->Arg(10000)->Arg(100000);
@@ -229,6 +237,7 @@ BENCHMARK_CAPTURE(evaluate, parallel_near, std::string("parallel"), true)->Arg(5
 BENCHMARK_CAPTURE(evaluate, parallel_uniform, std::string("parallel"), false)->Arg(5000);
 BENCHMARK(execute_grasp)->Unit(benchmark::kMicrosecond);
 BENCHMARK(build_grids)->Arg(5000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(build_surface_field)->Arg(0)->Arg(10)->Arg(15)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
 

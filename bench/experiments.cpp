@@ -138,6 +138,13 @@ int main(int argc, char** argv) {
   cylinder->add_option("--evaluations", cyl_evals, "comma-separated budgets")->capture_default_str();
   cylinder->add_option("--runs", runs, "seeds per budget")->capture_default_str();
   cylinder->add_option("--run-threads", cyl_threads, "evaluation threads of each run (timed)")->capture_default_str();
+  double cyl_clearance_mm = 1000 * kGridClearanceM;
+  cylinder->add_option("--clearance", cyl_clearance_mm, "the search's clearance, mm (the paper preset's: 1)")
+      ->capture_default_str();
+  CollisionPenalty cyl_penalty;
+  cylinder->add_option("--penalty-offset", cyl_penalty.offset_mm, "fitness added to a colliding candidate, mm")
+      ->capture_default_str();
+  cylinder->add_option("--penalty-per-mm", cyl_penalty.per_mm, "and per mm of penetration")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fs::create_directories(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -258,12 +265,14 @@ int main(int argc, char** argv) {
     std::ofstream csv(out + "/cylinder.csv");
     csv << "view,planner,evaluations,seed,best_q_mm,seconds,threads\n";
     for (const auto& [vname, oc] : views) {
-      const GraspProblem problem(hand, oc->geometry, paper_problem());
+      ProblemParams pp = paper_problem();
+      pp.clearance_m = 0.001 * cyl_clearance_mm;
+      const GraspProblem problem(hand, oc->geometry, pp);
       for (const std::int64_t evals : budgets)
         for (const OptimizerKind planner : {OptimizerKind::kGa, OptimizerKind::kSa}) {
-          std::vector<double> q, secs;
+          std::vector<double> q, secs, raw;
           for (int r = 0; r < runs; ++r) {
-            GraspObjective objective(problem.evaluator(), cyl_threads);
+            GraspObjective objective(problem.evaluator(), cyl_threads, ObjectiveParams{ObjectiveKind::kQ}, cyl_penalty);
             Termination stop;
             stop.max_evaluations = evals;
             const auto a = std::chrono::steady_clock::now();
@@ -277,6 +286,7 @@ int main(int argc, char** argv) {
             const double best = sel.pregrasps.empty() ? std::nan("") : sel.pregrasps[0].q_mm;
             q.push_back(best);
             secs.push_back(s);
+            raw.push_back(res.best.collides ? std::nan("") : res.best.q_mm);
             csv << vname << ',' << enum_name(planner) << ',' << evals << ',' << r + 1 << ',' << best << ',' << s << ','
                 << cyl_threads << '\n';
           }
@@ -289,7 +299,10 @@ int main(int argc, char** argv) {
           std::printf("cylinder %s %s %lld evaluations: median best Q %.2f mm (runs:", vname.c_str(),
                       enum_name(planner).c_str(), static_cast<long long>(evals), median(q));
           for (double x : q) std::printf(" %.2f", x);
-          std::printf("), median %.2f s per run on %d thread(s)\n", median(secs), cyl_threads);
+          std::printf("), median %.2f s per run on %d thread(s); the search's own best (grid):", median(secs),
+                      cyl_threads);
+          for (double x : raw) std::printf(" %.2f", x);
+          std::printf("\n");
           std::fflush(stdout);
         }
     }

@@ -82,13 +82,13 @@ TEST(Plan, ThePaperPresetRanksByQAndClosesWhereTheSearchLeftTheHand) {
 
 TEST(Plan, SaysWhenNoGraspHoldsOrTheBestIsWeak) {
   // The bundled mixed sample: object 0 is the saucer (22 mm tall), which the Barrett barely
-  // holds at a friction of 0.5; object 3 is the glass, which it does.
+  // holds at a friction of 0.4; object 3 is the glass, which it does.
   TargetSelector saucer;
   saucer.mode = TargetSelector::Mode::kIndex;
   saucer.index = 0;
   const Perceived3 mixed = perceive_file(sample_path("mixed"), saucer);
   ProblemParams slippery;
-  slippery.friction = 0.5;
+  slippery.friction = 0.4;
   const GraspProblem problem(hand("barrett"), mixed.model, slippery);
   PlannerParams params;
   params.problem = slippery;

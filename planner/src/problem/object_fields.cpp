@@ -265,6 +265,20 @@ SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, f
   update_slope_bound();
 }
 
+void SignedDistanceGrid::refine(const SurfaceClosestPoint& surface, float band) {
+  if (surface.empty() || sdf_.empty()) return;
+  for (int z = 0; z < spec_.dims.z(); ++z)
+    for (int y = 0; y < spec_.dims.y(); ++y)
+      for (int x = 0; x < spec_.dims.x(); ++x) {
+        float& v = sdf_[spec_.linear({x, y, z})];
+        if (std::abs(v) > band) continue;
+        const Eigen::Vector3f c = spec_.centre({x, y, z});
+        const float d = (surface.nearest(c) - c).norm();
+        v = v < 0 ? -d : d;
+      }
+  update_slope_bound();
+}
+
 void SignedDistanceGrid::update_slope_bound() {
   // In a cell, d/dx of the trilinear interpolant is a bilinear blend of the cell's four
   // x-edge differences (over h), so it is at most the largest of them; the same for y and z.
@@ -405,6 +419,9 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
     const Eigen::Vector3i c(static_cast<int>(k % static_cast<std::size_t>(spec_.dims.x())),
                             static_cast<int>((k / static_cast<std::size_t>(spec_.dims.x())) % spec_.dims.y()),
                             static_cast<int>(k / (static_cast<std::size_t>(spec_.dims.x()) * spec_.dims.y())));
+    // The transform's distance (to the nearest seed cell, in cells) is within a cell of the
+    // centre's distance to its seed: far cells are skipped without a triangle test.
+    if (std::sqrt(f[k]) * h > band + 2 * h) continue;
     const Eigen::Vector3f centre = spec_.centre(c);
     float d2 = 0;
     on_triangle(centre, cell_tri_[k], d2);

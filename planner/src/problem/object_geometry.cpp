@@ -13,6 +13,8 @@ ObjectGeometry make_object_geometry(const std::vector<Eigen::Vector3f>& points_O
   g.sdf = SignedDistanceGrid(mesh_O, p.sdf_margin_m, p.sdf_cell_m);
   if (p.surface && !mesh_O.empty())
     g.surface = SurfaceClosestPoint(mesh_O, p.closest_point_margin_m, p.surface_cell_m, p.surface_exact_band_m);
+  // Exact distances at the grid's nodes near the surface (the samples' are up to about h/2 off).
+  g.sdf.refine(g.surface, p.surface_exact_band_m - p.surface_cell_m);
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo, c = Eigen::Vector3f::Zero();
   for (const auto& q : points_O) {
     lo = lo.cwiseMin(q);

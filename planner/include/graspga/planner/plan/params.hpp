@@ -78,7 +78,7 @@ enum class QTarget {
 
 struct ProblemParams {
   SpaceKind space = SpaceKind::kAuto;
-  QTarget q_to = QTarget::kPoints;
+  QTarget q_to = QTarget::kSurface;
   /// Distance the hand keeps from the object model and the table while searching and
   /// closing. It absorbs the distance grid's error (about 1 mm, kGridClearanceM) and some of
   /// the model's.

@@ -35,7 +35,7 @@ struct QualityParams {
   /// Where Q's nearest points come from: the object's mesh surface (its closest-point field;
   /// the simulator's energy) when the object has one, else its points (cloud-to-hand
   /// distances, the design's original Q).
-  bool to_surface = false;
+  bool to_surface = true;
   /// With to_surface: exact closest points by brute force over the mesh (graspga score: one
   /// grasp, not a search).
   bool exact = false;

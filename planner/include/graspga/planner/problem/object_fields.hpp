@@ -108,6 +108,10 @@ class SignedDistanceGrid {
   /// cell when 0); +z where they vanish.
   Eigen::Vector3f normal(const Eigen::Vector3f& p, float step_m = 0) const;
   const GridSpec& spec() const { return spec_; }
+  /// Replaces the sampled distance of every node within `band_m` of the surface by the
+  /// distance to `surface`'s nearest point (exact there when band_m is within its exact band),
+  /// keeping the sign: the grid's error near the surface is then the interpolation's alone.
+  void refine(const class SurfaceClosestPoint& surface, float band_m);
   /// A Lipschitz constant of distance(): |distance(p) - distance(q)| <= slope_bound() |p - q|
   /// for any p, q. Inside the grid the interpolant's gradient is bounded cell by cell from its
   /// corner samples (for an exact distance field that gives at most sqrt 3); outside, the
