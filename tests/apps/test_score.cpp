@@ -55,6 +55,24 @@ TEST(Score, BarrettReproducesTheSimulatorsReferenceEnergies) {
   }
 }
 
+TEST(Score, RescoresAReportedPregraspAsThePlannerScoredIt) {
+  // A mesh input's frame O is the file's (its box's bottom centre is the origin here), so
+  // the plan's pregrasps rescore on the same file.
+  const std::string mesh = reference_cylinder();
+  const std::string out = test::temp_dir("score_from");
+  ASSERT_EQ(test::run_graspga("plan " + mesh + " --paper --evaluations 20000 --threads 2 -q --out " + out).code, 0);
+  std::ifstream in(out + "/grasps.json");
+  const auto plan = nlohmann::json::parse(in);
+  const test::ProgramRun run = test::run_graspga("score " + mesh + " --from " + out + "/grasps.json --index 0 --json");
+  ASSERT_EQ(run.code, 0) << run.out;
+  const auto j = nlohmann::json::parse(run.out);
+  // The planner's field is exact near the surface; the score is exact everywhere.
+  EXPECT_NEAR(j["q_mm"].get<double>(), plan["pregrasps"][0]["q_mm"].get<double>(), 0.2);
+  EXPECT_TRUE(j["collision_free"].get<bool>());
+  EXPECT_EQ(test::run_graspga("score " + mesh + " --from " + out + "/grasps.json --index 99").code, 2);
+  EXPECT_EQ(test::run_graspga("score " + mesh + " --from " + mesh).code, 3);
+}
+
 TEST(Score, TextReportAndBadInput) {
   const std::string mesh = reference_cylinder();
   const test::ProgramRun ok = test::run_graspga("score " + mesh +
