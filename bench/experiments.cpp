@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
   auto* fig6 = app.add_subcommand("fig6", "Barrett and human hand x glass, saucer, toothpaste, bottle");
   fig6->add_option("--generations", generations, "generations per run")->capture_default_str();
   fig6->add_option("--runs", runs, "runs per combination")->capture_default_str();
+  std::string fig6_planner = "ga";
+  fig6->add_option("--planner", fig6_planner,
+                   "ga (the paper's) or sa (the simulator's annealing at the same evaluations: generations x 102)")
+      ->capture_default_str();
   int samples = 20000;
   auto* holdable = app.add_subcommand("holdable",
                                       "how rare grasps that hold are: random collision-free pregrasps on each true "
@@ -138,6 +142,9 @@ int main(int argc, char** argv) {
   cylinder->add_option("--evaluations", cyl_evals, "comma-separated budgets")->capture_default_str();
   cylinder->add_option("--runs", runs, "seeds per budget")->capture_default_str();
   cylinder->add_option("--run-threads", cyl_threads, "evaluation threads of each run (timed)")->capture_default_str();
+  std::string cyl_object = "cylinder";
+  cylinder->add_option("--object", cyl_object, "another generated object instead (glass, saucer, toothpaste, bottle)")
+      ->capture_default_str();
   double cyl_clearance_mm = 1000 * kGridClearanceM;
   cylinder->add_option("--clearance", cyl_clearance_mm, "the search's clearance, mm (the paper preset's: 1)")
       ->capture_default_str();
@@ -252,17 +259,17 @@ int main(int argc, char** argv) {
     // All-round: the mesh itself on the table (z = 0), Q to its surface; single view: the
     // pipeline's model of a generated frame (mirror completion, hull), Q to that surface.
     ObjectCase round;
-    const TriangleMesh mesh = scenegen::make_sample_object("cylinder");
+    const TriangleMesh mesh = scenegen::make_sample_object(cyl_object);
     round.geometry = make_object_geometry(sample_surface(mesh, 6000, 1), mesh);
     const std::vector<std::pair<std::string, const ObjectCase*>> views{{"all-round", &round},
-                                                                       {"single-view", &object_case("cylinder")}};
+                                                                       {"single-view", &object_case(cyl_object)}};
     std::vector<std::int64_t> budgets;
     for (std::size_t a = 0, b; a < cyl_evals.size(); a = b + 1) {
       b = cyl_evals.find(',', a);
       if (b == std::string::npos) b = cyl_evals.size();
       budgets.push_back(std::stoll(cyl_evals.substr(a, b - a)));
     }
-    std::ofstream csv(out + "/cylinder.csv");
+    std::ofstream csv(out + "/" + cyl_object + ".csv");
     csv << "view,planner,evaluations,seed,best_q_mm,seconds,threads\n";
     for (const auto& [vname, oc] : views) {
       ProblemParams pp = paper_problem();
@@ -296,7 +303,7 @@ int main(int argc, char** argv) {
                    : v.size() % 2 ? v[v.size() / 2]
                                   : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
           };
-          std::printf("cylinder %s %s %lld evaluations: median best Q %.2f mm (runs:", vname.c_str(),
+          std::printf("%s %s %s %lld evaluations: median best Q %.2f mm (runs:", cyl_object.c_str(), vname.c_str(),
                       enum_name(planner).c_str(), static_cast<long long>(evals), median(q));
           for (double x : q) std::printf(" %.2f", x);
           std::printf("), median %.2f s per run on %d thread(s); the search's own best (grid):", median(secs),
@@ -308,7 +315,8 @@ int main(int argc, char** argv) {
     }
   }
   if (fig6->parsed()) {
-    std::ofstream csv(out + "/fig6.csv");
+    const std::string tag = fig6_planner == "sa" ? "fig6_sa" : "fig6";
+    std::ofstream csv(out + "/" + tag + ".csv");
     csv << "hand,object,runs_with_a_result,generations,mean_best_q_mm,best_q_mm,fcl_rejected_of_examined\n";
     for (const std::string hname : {"barrett", "human"}) {
       const HandModel hand = load_hand(hand_file(hname));
@@ -322,8 +330,13 @@ int main(int argc, char** argv) {
         for (int r = 0; r < runs; ++r) {
           GraspObjective objective(problem.evaluator(), threads);
           Termination stop;
-          stop.max_generations = generations;
-          const OptimizerResult res = make_ga()->run(objective, stop, static_cast<std::uint64_t>(r + 1));
+          const bool sa = fig6_planner == "sa";
+          if (sa)
+            stop.max_evaluations = generations * 102;
+          else
+            stop.max_generations = generations;
+          const OptimizerResult res = (sa ? make_optimizer(OptimizerKind::kSa, {}) : make_ga())
+                                          ->run(objective, stop, static_cast<std::uint64_t>(r + 1));
           // The final word on collision: FCL, over the run's best list.
           std::vector<Candidate> list = res.best_list;
           list.push_back(res.best);
@@ -340,11 +353,10 @@ int main(int argc, char** argv) {
         }
         csv << hname << ',' << oname << ',' << q.size() << ',' << generations << ',' << mean(q) << ',' << best.fitness
             << ',' << rejected << '/' << examined << '\n';
-        std::printf(
-            "fig6 %s x %s: mean best Q %.3f mm over %zu runs, best %.3f (candidates FCL rejected: %zu of %zu)\n",
-            hname.c_str(), oname.c_str(), mean(q), q.size(), best.fitness, rejected, examined);
+        std::printf("%s %s x %s: mean best Q %.3f mm over %zu runs, best %.3f (candidates FCL rejected: %zu of %zu)\n",
+                    tag.c_str(), hname.c_str(), oname.c_str(), mean(q), q.size(), best.fitness, rejected, examined);
         std::fflush(stdout);
-        if (!q.empty()) render_pregrasp(out + "/fig6_" + hname + "_" + oname + ".png", hand, oc, best);
+        if (!q.empty()) render_pregrasp(out + "/" + tag + "_" + hname + "_" + oname + ".png", hand, oc, best);
       }
     }
   }
