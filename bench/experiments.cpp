@@ -142,6 +142,10 @@ int main(int argc, char** argv) {
   cylinder->add_option("--evaluations", cyl_evals, "comma-separated budgets")->capture_default_str();
   cylinder->add_option("--runs", runs, "seeds per budget")->capture_default_str();
   cylinder->add_option("--run-threads", cyl_threads, "evaluation threads of each run (timed)")->capture_default_str();
+  GaParams cyl_ga;
+  cylinder->add_option("--pc", cyl_ga.p_crossover, "GA crossover probability")->capture_default_str();
+  cylinder->add_option("--pm", cyl_ga.p_mutation, "GA mutation probability per gene")->capture_default_str();
+  cylinder->add_option("--population", cyl_ga.population, "GA population n (even)")->capture_default_str();
   std::string cyl_object = "cylinder";
   cylinder->add_option("--object", cyl_object, "another generated object instead (glass, saucer, toothpaste, bottle)")
       ->capture_default_str();
@@ -284,7 +288,7 @@ int main(int argc, char** argv) {
             stop.max_evaluations = evals;
             const auto a = std::chrono::steady_clock::now();
             const OptimizerResult res =
-                make_optimizer(planner, {})->run(objective, stop, static_cast<std::uint64_t>(r + 1));
+                make_optimizer(planner, cyl_ga)->run(objective, stop, static_cast<std::uint64_t>(r + 1));
             const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
             std::vector<Candidate> list = res.best_list;
             list.push_back(res.best);
