@@ -8,7 +8,10 @@
 
 #include "exit_codes.hpp"
 #include "graspga/core/error.hpp"
+#include "graspga/evaluation/scenegen.hpp"
 #include "graspga/perception/input.hpp"
+#include "graspga/perception/io.hpp"
+#include "graspga/planner/hand/hand_mesh.hpp"
 #include "graspga/planner/grasp/score.hpp"
 #include "graspga/planner/hand/hand_model.hpp"
 #include "graspga/reconstruction/object_model.hpp"
@@ -41,6 +44,9 @@ void add_score_command(CLI::App& app, ScoreOptions& o) {
   cmd->add_option("--friction", o.friction, "friction coefficient of the closed grasp's wrench space")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--picture", o.picture,
+                  "also write a PNG: the object (blue) with the hand at the pose (orange, left) and closed (green, "
+                  "right)");
   cmd->add_flag("--json", o.json, "print one JSON object (the fields of grasps.json; docs/cli.md)");
 }
 
@@ -77,6 +83,34 @@ void read_from_plan(const ScoreOptions& o, const HandModel& hand, Eigen::Isometr
                                           "' (expected pregrasps[" + std::to_string(o.index) +
                                           "].pose_object.matrix and dof_values): " + e.what());
   }
+}
+
+/// Two panels side by side: the hand at the given pose, and closed; seen from the front left.
+void write_picture(const std::string& path, const HandModel& hand, const GraspProblem& problem,
+                   const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& dofs, const GraspScore& s, bool table) {
+  const ObjectGeometry& obj = problem.object();
+  scenegen::SceneObject object{"object", obj.mesh_O, Eigen::Isometry3f::Identity(), {110, 160, 225}};
+  const Eigen::Vector3f target = obj.centre_O.cast<float>();
+  const float distance = std::max(0.45f, 5.f * static_cast<float>(obj.radius_m));
+  const CameraIntrinsics K = scenegen::centred_intrinsics(480, 480, 600);
+  auto panel = [&](const HandState& st, const Rgb8& colour) {
+    scenegen::SceneObject h{"hand", hand_mesh(hand, st), Eigen::Isometry3f::Identity(), colour};
+    return scenegen::render_still({object, h}, target, distance, K, table ? 4 * distance : 0.f);
+  };
+  HandState st = make_state(hand);
+  forward_kinematics(hand, X_OB, dofs, st);
+  const RgbImage a = panel(st, {240, 150, 40});
+  const RgbImage b = panel(s.closed.state, {60, 190, 90});
+  RgbImage out;
+  out.width = a.width + b.width;
+  out.height = a.height;
+  out.pixels.resize(static_cast<std::size_t>(out.width) * out.height);
+  for (int v = 0; v < out.height; ++v)
+    for (int u = 0; u < out.width; ++u)
+      out.pixels[static_cast<std::size_t>(v) * out.width + u] =
+          u < a.width ? a.pixels[static_cast<std::size_t>(v) * a.width + u]
+                      : b.pixels[static_cast<std::size_t>(v) * b.width + (u - a.width)];
+  save_rgb_png(path, out);
 }
 
 }  // namespace
@@ -130,6 +164,7 @@ int run_score(const ScoreOptions& o) {
   const GraspProblem problem(hand, std::move(geometry), pp);
   const GraspScore s = score_grasp(problem, X_OB, dofs, WrenchQualityParams{o.friction, 8});
   const bool free = !s.collision.object && !s.collision.table;
+  if (!o.picture.empty()) write_picture(o.picture, hand, problem, X_OB, dofs, s, o.table);
   const bool closed_free = !s.closed_collision.object && !s.closed_collision.table;
 
   if (o.json) {

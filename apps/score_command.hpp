@@ -17,6 +17,7 @@ struct ScoreOptions {
   bool json = false;
   bool points = false;
   double friction = 1.0;
+  std::string picture;  // PNG: the hand at the pose and closed, on the object
 };
 
 void add_score_command(CLI::App& app, ScoreOptions& o);

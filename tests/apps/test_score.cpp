@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspga/core/mesh.hpp"
+#include "graspga/perception/io.hpp"
 #include "test_support.hpp"
 
 namespace graspga {
