@@ -101,16 +101,7 @@ void write_picture(const std::string& path, const HandModel& hand, const GraspPr
   forward_kinematics(hand, X_OB, dofs, st);
   const RgbImage a = panel(st, {240, 150, 40});
   const RgbImage b = panel(s.closed.state, {60, 190, 90});
-  RgbImage out;
-  out.width = a.width + b.width;
-  out.height = a.height;
-  out.pixels.resize(static_cast<std::size_t>(out.width) * out.height);
-  for (int v = 0; v < out.height; ++v)
-    for (int u = 0; u < out.width; ++u)
-      out.pixels[static_cast<std::size_t>(v) * out.width + u] =
-          u < a.width ? a.pixels[static_cast<std::size_t>(v) * a.width + u]
-                      : b.pixels[static_cast<std::size_t>(v) * b.width + (u - a.width)];
-  save_rgb_png(path, out);
+  save_rgb_png(path, side_by_side(a, b));
 }
 
 }  // namespace
@@ -143,7 +134,9 @@ int run_score(const ScoreOptions& o) {
       if (!std::isfinite(v)) throw Error(ErrorKind::kUsage, "--dofs: values must be finite numbers");
   }
   // The object in its own frame (O = the file's frame): a mesh as given, a cloud with its hull.
-  const LoadedInput input = load_input(InputSpec{o.object});
+  InputSpec spec;
+  spec.path = o.object;
+  const LoadedInput input = load_input(spec);
   ObjectModel model;
   if (input.kind == InputKind::kMesh) {
     model = build_mesh_model(input.mesh);

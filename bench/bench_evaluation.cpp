@@ -117,7 +117,7 @@ void surface_field_error(benchmark::State& state) {
       forward_kinematics(p.hand, p.space.base_pose(p.hand, p.genes[k].data()), ws.dofs, ws.hand);
       for (const auto& c : ws.hand.contact_p_O) {
         const Eigen::Vector3f q = c.cast<float>();
-        const double d_exact = (f.nearest_exact(q) - q).norm(), d = (f.nearest(q) - q).norm();
+        const double d_exact = (closest_point_on_mesh(q, p.object.mesh_O) - q).norm(), d = (f.nearest(q) - q).norm();
         const double e = 1000.0 * (d - d_exact);
         sum += e;
         worst = std::max(worst, e);

@@ -132,14 +132,14 @@ int main(int argc, char** argv) {
                                       "how rare grasps that hold are: random collision-free pregrasps on each true "
                                       "mesh, executed as the planner does (20 mm standoff, approach, auto-grasp)");
   holdable->add_option("--samples", samples, "random pregrasps per hand and object")->capture_default_str();
-  std::string cyl_evals = "87000,1000000";
+  std::vector<std::int64_t> budgets{87000, 1000000};
   int cyl_threads = 1;
   auto* cylinder = app.add_subcommand(
       "cylinder",
       "the paper's mode (Q, Table I space, 1 mm clearance) with the Barrett on the simulator's 70 x 120 mm capped "
       "cylinder, all-round (its mesh, on the table) and as a single view (generated depth frame, pipeline): GA and "
       "the simulator's annealing at equal evaluations, seeds 1..runs");
-  cylinder->add_option("--evaluations", cyl_evals, "comma-separated budgets")->capture_default_str();
+  cylinder->add_option("--evaluations", budgets, "budgets, comma-separated")->delimiter(',')->capture_default_str();
   cylinder->add_option("--runs", runs, "seeds per budget")->capture_default_str();
   cylinder->add_option("--run-threads", cyl_threads, "evaluation threads of each run (timed)")->capture_default_str();
   GaParams cyl_ga;
@@ -267,12 +267,6 @@ int main(int argc, char** argv) {
     round.geometry = make_object_geometry(sample_surface(mesh, 6000, 1), mesh);
     const std::vector<std::pair<std::string, const ObjectCase*>> views{{"all-round", &round},
                                                                        {"single-view", &object_case(cyl_object)}};
-    std::vector<std::int64_t> budgets;
-    for (std::size_t a = 0, b; a < cyl_evals.size(); a = b + 1) {
-      b = cyl_evals.find(',', a);
-      if (b == std::string::npos) b = cyl_evals.size();
-      budgets.push_back(std::stoll(cyl_evals.substr(a, b - a)));
-    }
     std::ofstream csv(out + "/" + cyl_object + ".csv");
     csv << "view,planner,evaluations,seed,best_q_mm,seconds,threads\n";
     for (const auto& [vname, oc] : views) {

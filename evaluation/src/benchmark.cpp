@@ -56,16 +56,7 @@ void save_scene_picture(const std::string& path, const HandModel& hand, const Pl
       scenegen::render_still({truth, v.closed_joints.size() ? hand_object(v.closed_X_OB, v.closed_joints, true)
                                                             : hand_object(p.start.X_OB, p.start.dofs, false)},
                              target, 0.7f, K, 0.5f);
-  RgbImage out;
-  out.width = a.width + b.width;
-  out.height = a.height;
-  out.pixels.resize(static_cast<std::size_t>(out.width) * out.height);
-  for (int y = 0; y < out.height; ++y)
-    for (int u = 0; u < out.width; ++u)
-      out.pixels[static_cast<std::size_t>(y) * out.width + u] =
-          u < a.width ? a.pixels[static_cast<std::size_t>(y) * a.width + u]
-                      : b.pixels[static_cast<std::size_t>(y) * b.width + (u - a.width)];
-  save_rgb_png(path, out);
+  save_rgb_png(path, side_by_side(a, b));
 }
 
 /// One generated scene, segmented and modelled, with its truth in the model's frame O.

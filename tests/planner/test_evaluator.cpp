@@ -119,7 +119,7 @@ TEST(Quality, SurfaceClosestPointIsExactNearTheSurfaceAndBoundedBeyond) {
   int near = 0;
   for (int k = 0; k < 4000; ++k) {
     const Eigen::Vector3f q(U(rng), U(rng), Z(rng));
-    const float exact = (field.nearest_exact(q) - q).norm();
+    const float exact = (closest_point_on_mesh(q, mesh) - q).norm();
     const Eigen::Vector3f got_p = field.nearest(q);
     const float got = (got_p - q).norm();
     ASSERT_GE(got + 1e-6f, exact);

@@ -29,7 +29,7 @@ double Evaluator::contact_quality(EvalWorkspace& ws, double* imbalance, bool pot
   for (std::size_t i = 0; i < hand_.contacts.size(); ++i) {
     const Eigen::Vector3f c = ws.hand.contact_p_O[i].cast<float>();
     const Eigen::Vector3d o =
-        surface ? (params_.exact ? object_.surface.nearest_exact(c) : object_.surface.nearest(c)).cast<double>()
+        surface ? (params_.exact ? closest_point_on_mesh(c, object_.mesh_O) : object_.surface.nearest(c)).cast<double>()
                 : pts[static_cast<std::size_t>(object_.closest.nearest(c))].cast<double>();
     ws.nearest_O[i] = o;
     const Eigen::Vector3d p = o - c.cast<double>();  // contact -> object

@@ -511,18 +511,4 @@ Eigen::Vector3f SurfaceClosestPoint::nearest(const Eigen::Vector3f& p) const {
   return best_q;
 }
 
-Eigen::Vector3f SurfaceClosestPoint::nearest_exact(const Eigen::Vector3f& p) const {
-  Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
-  float best = kInf;
-  for (std::size_t t = 0; t < tri_.size(); ++t) {
-    float d2 = 0;
-    const Eigen::Vector3f q = on_triangle(p, static_cast<std::int32_t>(t), d2);
-    if (d2 < best) {
-      best = d2;
-      best_q = q;
-    }
-  }
-  return best_q;
-}
-
 }  // namespace graspga

@@ -25,4 +25,8 @@ struct RgbImage {
   bool empty() const { return pixels.empty(); }
 };
 
+/// `a` and `b` side by side (a on the left), as tall as `a`; rows of `b` beyond its height
+/// stay black.
+RgbImage side_by_side(const RgbImage& a, const RgbImage& b);
+
 }  // namespace graspga

@@ -36,8 +36,8 @@ struct QualityParams {
   /// the simulator's energy) when the object has one, else its points (cloud-to-hand
   /// distances, the design's original Q).
   bool to_surface = true;
-  /// With to_surface: exact closest points by brute force over the mesh (graspga score: one
-  /// grasp, not a search).
+  /// With to_surface: exact closest points by brute force over the mesh
+  /// (closest_point_on_mesh; graspga score: one grasp, not a search).
   bool exact = false;
 };
 

@@ -72,8 +72,6 @@ class SurfaceClosestPoint {
   bool empty() const { return tri_.empty(); }
   /// A point on the surface nearest to p (exact near the surface, see above). Does not allocate.
   Eigen::Vector3f nearest(const Eigen::Vector3f& p) const;
-  /// The exact nearest point by brute force over all triangles (for scoring one grasp).
-  Eigen::Vector3f nearest_exact(const Eigen::Vector3f& p) const;
   const GridSpec& spec() const { return spec_; }
   float exact_band_m() const { return exact_band_m_; }
   std::size_t triangle_count() const { return tri_.size(); }
@@ -111,7 +109,7 @@ class SignedDistanceGrid {
   /// Replaces the sampled distance of every node within `band_m` of the surface by the
   /// distance to `surface`'s nearest point (exact there when band_m is within its exact band),
   /// keeping the sign: the grid's error near the surface is then the interpolation's alone.
-  void refine(const class SurfaceClosestPoint& surface, float band_m);
+  void refine(const SurfaceClosestPoint& surface, float band_m);
   /// A Lipschitz constant of distance(): |distance(p) - distance(q)| <= slope_bound() |p - q|
   /// for any p, q. Inside the grid the interpolant's gradient is bounded cell by cell from its
   /// corner samples (for an exact distance field that gives at most sqrt 3); outside, the
