@@ -19,6 +19,12 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(GRASPGA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRASPGA_BUILD_BENCH "Build the Google Benchmark targets" ON)
+# libFuzzer programs of the loaders (tests/fuzz): needs clang; the libraries are built with
+# coverage instrumentation (-fsanitize=fuzzer-no-link), see scripts/sanitize.sh.
+option(GRASPGA_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(GRASPGA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Only the PCL components the code uses: fewer headers, less to link.

@@ -24,25 +24,34 @@ void apply_config_file(CLI::App& cmd, const std::string& path) {
   }
   if (root.IsNull()) return;
   if (!root.IsMap()) throw Error(ErrorKind::kUsage, path + ": expected a map of option names to values");
-  for (const auto& kv : root) {
-    const std::string name = kv.first.as<std::string>();
-    CLI::Option* opt = cmd.get_option_no_throw("--" + name);
-    if (!opt || name == "config" || name == "help")
-      throw Error(ErrorKind::kUsage,
-                  path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
-    if (opt->count() > 0) continue;  // the command line wins
-    if (kv.second.IsSequence()) {
-      for (const auto& v : kv.second) opt->add_result(v.as<std::string>());
-    } else if (kv.second.IsScalar()) {
-      opt->add_result(kv.second.as<std::string>());
-    } else {
-      throw Error(ErrorKind::kUsage, path + ": '" + name + "' must be a value or a list");
+  try {
+    for (const auto& kv : root) {
+      if (!kv.first.IsScalar())
+        throw Error(ErrorKind::kUsage, path + ": an option name must be a plain word, found a list or a map");
+      const std::string name = kv.first.as<std::string>();
+      CLI::Option* opt = cmd.get_option_no_throw("--" + name);
+      if (!opt || name == "config" || name == "help")
+        throw Error(ErrorKind::kUsage,
+                    path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
+      if (opt->count() > 0) continue;  // the command line wins
+      if (kv.second.IsSequence()) {
+        for (const auto& v : kv.second) {
+          if (!v.IsScalar()) throw Error(ErrorKind::kUsage, path + ": '" + name + "' must be a list of plain values");
+          opt->add_result(v.as<std::string>());
+        }
+      } else if (kv.second.IsScalar()) {
+        opt->add_result(kv.second.as<std::string>());
+      } else {
+        throw Error(ErrorKind::kUsage, path + ": '" + name + "' must be a value or a list");
+      }
+      try {
+        opt->run_callback();
+      } catch (const CLI::Error& e) {
+        throw Error(ErrorKind::kUsage, path + ": '" + name + "': " + e.what());
+      }
     }
-    try {
-      opt->run_callback();
-    } catch (const CLI::Error& e) {
-      throw Error(ErrorKind::kUsage, path + ": '" + name + "': " + e.what());
-    }
+  } catch (const YAML::Exception& e) {  // a value yaml-cpp cannot convert (the checks above are first)
+    throw Error(ErrorKind::kUsage, path + ": malformed entry: " + e.what());
   }
 }
 

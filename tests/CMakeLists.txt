@@ -22,3 +22,4 @@ graspga_test(test_planner planner/test_hands.cpp planner/test_evaluator.cpp plan
 target_link_libraries(test_planner PRIVATE graspga_planner)
 graspga_test(test_hot_path planner/test_no_allocation.cpp)
 target_link_libraries(test_hot_path PRIVATE graspga_planner)
+add_subdirectory(fuzz)

@@ -265,7 +265,13 @@ PlyData read_ply(const std::string& path) {
           throw Error(ErrorKind::kBadInput,
                       path + ": PLY list of " + std::to_string(n) + " items (expected 0 to 1000)");
         std::vector<int> idx;
-        for (int j = 0; j < static_cast<int>(n); ++j) idx.push_back(static_cast<int>(cur.read(p.type)));
+        for (int j = 0; j < static_cast<int>(n); ++j) {
+          const double v = cur.read(p.type);  // a float or huge value: no int to cast it to
+          if (!(v >= -1e9 && v <= 1e9 && v == std::floor(v)))
+            throw Error(ErrorKind::kBadInput,
+                        path + ": PLY list entry " + std::to_string(v) + " of '" + p.name + "' is not an index");
+          idx.push_back(static_cast<int>(v));
+        }
         if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index")) {
           for (int j : idx)
             if (j < 0 || j >= static_cast<int>(m.vertices.size()))

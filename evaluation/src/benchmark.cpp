@@ -293,8 +293,9 @@ std::string BenchmarkSummary::markdown() const {
         "collision-free | median epsilon | median Q (mm) | median time per plan (ms) | slowest plan (ms) |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [key, t] : tally) {
-    auto pct = [&](int n) {
-      return std::to_string(static_cast<int>(std::lround(100.0 * n / std::max(1, t.scenes)))) + "%";
+    const int scenes = t.scenes;  // clang 14 cannot capture a structured binding
+    auto pct = [scenes](int n) {
+      return std::to_string(static_cast<int>(std::lround(100.0 * n / std::max(1, scenes)))) + "%";
     };
     md << "| " << key.first << " | " << key.second << " | " << t.scenes << " | " << pct(t.success) << " | " << pct(t.fc)
        << " | " << pct(t.free) << " | " << std::setprecision(3) << median(t.eps) << " | " << std::setprecision(1)

@@ -46,7 +46,16 @@ CameraIntrinsics load_opencv(const std::string& path) {
   cv::Mat K;
   try {  // OpenCV asserts (throws) when a matrix's data has fewer values than rows x cols
     for (const char* key : {"camera_matrix", "cameraMatrix", "K"}) {
-      fs[key] >> K;
+      const cv::FileNode node = fs[key];
+      if (node.empty()) continue;
+      // OpenCV allocates rows x cols before it reads the data: a malformed size asked for
+      // 24 GB (fuzzing). Only a 3 x 3 matrix of 9 values reaches the reader.
+      const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+      if (!node.isMap() || !rows.isInt() || !cols.isInt() || static_cast<int>(rows) != 3 ||
+          static_cast<int>(cols) != 3 || !data.isSeq() || data.size() != 9)
+        throw Error(ErrorKind::kBadInput,
+                    path + ": '" + key + "' must be an opencv-matrix with rows: 3, cols: 3 and 9 data values");
+      node >> K;
       if (!K.empty()) break;
     }
   } catch (const cv::Exception&) {

@@ -75,6 +75,30 @@ double read_scalar(const std::uint8_t* p, std::uint8_t datatype) {
   }
 }
 
+/// PCL's datatype of a PCD field; 0 (read as NaN) for 8-byte integers, which PCL 1.13 lacks.
+std::uint8_t pcd_datatype(const PcdField& f) {
+  switch (f.type == 'F' ? 10 * f.size : (f.type == 'I' ? 100 : 200) + f.size) {
+    case 40:
+      return pcl::PCLPointField::FLOAT32;
+    case 80:
+      return pcl::PCLPointField::FLOAT64;
+    case 101:
+      return pcl::PCLPointField::INT8;
+    case 102:
+      return pcl::PCLPointField::INT16;
+    case 104:
+      return pcl::PCLPointField::INT32;
+    case 201:
+      return pcl::PCLPointField::UINT8;
+    case 202:
+      return pcl::PCLPointField::UINT16;
+    case 204:
+      return pcl::PCLPointField::UINT32;
+    default:
+      return 0;
+  }
+}
+
 Cloud blob_to_cloud(const pcl::PCLPointCloud2& blob, const std::string& path) {
   const auto* fx = find_field(blob, "x");
   const auto* fy = find_field(blob, "y");
@@ -192,21 +216,26 @@ Cloud load_cloud(const std::string& path) {
   pcl::PCLPointCloud2 blob;
   QuietPcl quiet;
   if (kind == InputKind::kPcd) {
-    // PCL's reader crashes on some malformed headers and allocates what a header declares
-    // before it looks at the file's size: the header is checked here first.
+    // Read by the project, not PCL's reader (pcd_header.hpp says why).
     const PcdHeader header = check_pcd_header(path);
     if (header.points == 0) {
       Cloud empty;  // reported downstream as an empty cloud
       return empty;
     }
-    pcl::PCDReader reader;
-    int rc = -1;
-    try {
-      rc = reader.read(path, blob);
-    } catch (const std::exception& e) {
-      throw Error(ErrorKind::kBadInput, path + ": malformed PCD: " + e.what());
+    blob.width = static_cast<std::uint32_t>(header.width);
+    blob.height = static_cast<std::uint32_t>(header.height);
+    blob.point_step = static_cast<std::uint32_t>(header.point_step);
+    std::uint32_t offset = 0;
+    for (const auto& f : header.fields) {
+      pcl::PCLPointField pf;
+      pf.name = f.name;
+      pf.offset = offset;
+      pf.count = static_cast<std::uint32_t>(f.count);
+      pf.datatype = pcd_datatype(f);
+      blob.fields.push_back(pf);
+      offset += static_cast<std::uint32_t>(f.size * f.count);
     }
-    if (rc != 0) throw Error(ErrorKind::kBadInput, path + ": malformed or truncated PCD (PCL's reader refused it)");
+    blob.data = read_pcd_data(path, header);
   } else if (kind == InputKind::kPly || (kind == InputKind::kMesh && read_head(path, 3) == "ply")) {
     // The project's own checked reader: PCL's aborts on an assertion in its colour callback
     // for some malformed files (issue 18).

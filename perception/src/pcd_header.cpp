@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -18,6 +19,7 @@ constexpr std::size_t kMaxFields = 256;
 constexpr std::uint64_t kMaxCount = 1 << 16;          // values of one field per point
 constexpr std::uint64_t kMaxPointStep = 1 << 20;      // bytes per point
 constexpr std::uint64_t kMaxCompressionRatio = 1000;  // LZF does not come near it
+constexpr std::uint64_t kMaxPoints = 200'000'000;     // 2.4 GB of coordinates
 
 [[noreturn]] void bad(const std::string& path, int line, const std::string& what) {
   throw Error(ErrorKind::kBadInput,
@@ -178,6 +180,8 @@ PcdHeader check_pcd_header(const std::string& path) {
     bad(path, 0,
         "WIDTH x HEIGHT = " + std::to_string(h.width) + " x " + std::to_string(h.height) +
             " is not POINTS = " + std::to_string(h.points));
+  if (h.points > kMaxPoints)
+    bad(path, 0, "POINTS " + std::to_string(h.points) + " (at most " + std::to_string(kMaxPoints) + ")");
   const std::uint64_t rest = h.file_bytes - h.header_bytes;
   if (h.points == 0) return h;
   if (h.data == "binary") {
@@ -216,6 +220,143 @@ PcdHeader check_pcd_header(const std::string& path) {
               " values, the file holds only " + std::to_string(rest) + " bytes of text");
   }
   return h;
+}
+
+namespace {
+
+/// LZF (the format of PCL's binary_compressed blocks, liblzf's) decoded with every read and
+/// write checked against its buffer. Returns false on malformed data.
+bool lzf_decode(const std::uint8_t* in, std::size_t in_len, std::uint8_t* out, std::size_t out_len) {
+  std::size_t i = 0, o = 0;
+  while (i < in_len) {
+    const unsigned ctrl = in[i++];
+    if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
+      const std::size_t n = ctrl + 1;
+      if (n > in_len - i || n > out_len - o) return false;
+      std::memcpy(out + o, in + i, n);
+      i += n;
+      o += n;
+    } else {  // a back reference: length (ctrl >> 5) + 2, distance from the low 13 bits
+      std::size_t n = ctrl >> 5;
+      if (n == 7) {
+        if (i >= in_len) return false;
+        n += in[i++];
+      }
+      n += 2;
+      if (i >= in_len) return false;
+      const std::size_t back = ((ctrl & 0x1f) << 8) + in[i++] + 1;
+      if (back > o || n > out_len - o) return false;
+      for (std::size_t k = 0; k < n; ++k, ++o) out[o] = out[o - back];  // may overlap: byte by byte
+    }
+  }
+  return o == out_len;
+}
+
+/// One ascii value into its field's binary form at `dst`.
+bool parse_ascii_value(const char* begin, const char* end, const PcdField& f, std::uint8_t* dst) {
+  const std::string s(begin, end);
+  char* stop = nullptr;
+  errno = 0;
+  if (f.type == 'F') {
+    const double v = std::strtod(s.c_str(), &stop);
+    if (stop != s.c_str() + s.size()) return false;
+    if (f.size == 4) {
+      const float x = static_cast<float>(v);
+      std::memcpy(dst, &x, 4);
+    } else {
+      std::memcpy(dst, &v, 8);
+    }
+    return true;
+  }
+  if (f.type == 'U') {
+    if (s[0] == '-') return false;
+    const unsigned long long v = std::strtoull(s.c_str(), &stop, 10);
+    if (errno != 0 || stop != s.c_str() + s.size()) return false;
+    if (f.size < 8 && v >> (8 * f.size) != 0) return false;
+    std::memcpy(dst, &v, static_cast<std::size_t>(f.size));  // little-endian: the low bytes
+    return true;
+  }
+  const long long v = std::strtoll(s.c_str(), &stop, 10);
+  if (errno != 0 || stop != s.c_str() + s.size()) return false;
+  if (f.size < 8) {
+    const long long lim = 1LL << (8 * f.size - 1);
+    if (v < -lim || v >= lim) return false;
+  }
+  std::memcpy(dst, &v, static_cast<std::size_t>(f.size));
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> read_pcd_data(const std::string& path, const PcdHeader& h) {
+  const std::uint64_t total = h.points * h.point_step;  // checked against the file's size
+  std::vector<std::uint8_t> out;
+  if (h.points == 0) return out;
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(h.header_bytes));
+  auto read = [&](std::vector<std::uint8_t>& buf, std::uint64_t n) {
+    buf.resize(static_cast<std::size_t>(n));
+    in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(n));
+    if (static_cast<std::uint64_t>(in.gcount()) != n) bad(path, 0, "truncated data (the file changed while read?)");
+  };
+  if (h.data == "binary") {
+    read(out, total);
+    return out;
+  }
+  if (h.data == "binary_compressed") {
+    std::vector<std::uint8_t> block;
+    read(block, 8 + h.compressed_bytes);
+    std::vector<std::uint8_t> unpacked(static_cast<std::size_t>(total));
+    if (!lzf_decode(block.data() + 8, block.size() - 8, unpacked.data(), unpacked.size()))
+      bad(path, 0,
+          "the compressed data is malformed (it does not unpack to the " + std::to_string(total) +
+              " bytes its header gives)");
+    // PCL stores the block field by field (all x, then all y, ...): back to point-major.
+    out.resize(unpacked.size());
+    std::uint64_t field_begin = 0, offset = 0;
+    for (const auto& f : h.fields) {
+      const std::uint64_t bytes = static_cast<std::uint64_t>(f.size) * static_cast<std::uint64_t>(f.count);
+      for (std::uint64_t p = 0; p < h.points; ++p)
+        std::memcpy(&out[p * h.point_step + offset], &unpacked[field_begin + p * bytes], bytes);
+      field_begin += bytes * h.points;
+      offset += bytes;
+    }
+    return out;
+  }
+  // ascii: whitespace-separated values, one point after another (PCL writes a line a point).
+  std::vector<std::uint8_t> text;
+  read(text, h.file_bytes - h.header_bytes);
+  out.resize(static_cast<std::size_t>(total));
+  std::size_t pos = 0, line = 1;
+  auto next_token = [&](const char*& b, const char*& e) {
+    while (pos < text.size() && std::isspace(text[pos])) line += text[pos++] == '\n';
+    if (pos == text.size()) return false;
+    const std::size_t start = pos;
+    while (pos < text.size() && !std::isspace(text[pos])) ++pos;
+    b = reinterpret_cast<const char*>(text.data() + start);
+    e = reinterpret_cast<const char*>(text.data() + pos);
+    return true;
+  };
+  for (std::uint64_t p = 0; p < h.points; ++p) {
+    std::uint64_t offset = 0;
+    for (const auto& f : h.fields)
+      for (int c = 0; c < f.count; ++c, offset += static_cast<std::uint64_t>(f.size)) {
+        const char *b = nullptr, *e = nullptr;
+        if (!next_token(b, e))
+          bad(path, 0,
+              "truncated: the data holds " + std::to_string(p) + " whole points, the header declares " +
+                  std::to_string(h.points));
+        if (e - b > 64 || !parse_ascii_value(b, e, f, &out[p * h.point_step + offset]))
+          bad(path, 0,
+              "data line " + std::to_string(line) + ": field '" + f.name + "' expects " +
+                  (f.type == 'F'   ? "a number"
+                   : f.type == 'U' ? "an unsigned integer"
+                                   : "an integer") +
+                  " of " + std::to_string(f.size) + " bytes, found '" +
+                  std::string(b, std::min<std::ptrdiff_t>(e - b, 40)) + "'");
+      }
+  }
+  return out;
 }
 
 }  // namespace graspga

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 #include <unordered_map>
 
 #include "graspga/core/error.hpp"
@@ -164,7 +165,8 @@ std::pair<Eigen::Vector3f, Eigen::Vector3f> plane_basis(const Eigen::Vector3f& n
 
 /// Inliers in the largest 8-connected region of a 2 cm occupancy grid in the plane.
 PclCloud::Ptr largest_connected_part(const PclCloud& cloud, const pcl::PointIndices& inliers, const Plane& plane) {
-  const auto [e1, e2] = plane_basis(plane.normal_C);
+  Eigen::Vector3f e1, e2;
+  std::tie(e1, e2) = plane_basis(plane.normal_C);
   const float cell = 0.02f;
   std::vector<Eigen::Vector2i> coords;
   coords.reserve(inliers.indices.size());
@@ -249,7 +251,8 @@ struct ClusterOutcome {
 void split_stack(const PclCloud& pts, std::vector<int> idx, const Plane& plane, const ClusterParams& cp,
                  std::vector<pcl::PointIndices>& out, std::vector<bool>& on_object, bool upper_part = false,
                  int depth = 0) {
-  const auto [e1, e2] = plane_basis(plane.normal_C);
+  Eigen::Vector3f e1, e2;
+  std::tie(e1, e2) = plane_basis(plane.normal_C);
   auto coords = [&](int i) {
     const Eigen::Vector3f p = pts[static_cast<std::size_t>(i)].getVector3fMap();
     return Eigen::Vector3f(p.dot(e1), p.dot(e2), plane.signed_distance(p));
@@ -431,7 +434,8 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
   }
   out.clusters_total = clusters.size();
 
-  const auto [e1, e2] = plane_basis(pc.plane.normal_C);
+  Eigen::Vector3f e1, e2;
+  std::tie(e1, e2) = plane_basis(pc.plane.normal_C);
   double hull_area = 0;  // shoelace, in plane coordinates
   for (std::size_t k = 0; k < out.hull_C.size(); ++k) {
     const Eigen::Vector3f& a = out.hull_C[k];
@@ -533,7 +537,8 @@ void label_input(const Cloud& input, Scene& scene, const SegmentationParams& par
   const float r = static_cast<float>(tolerance_m);
   // The table label only inside the table's outline (a floor or wall at table height is not
   // the table): a convex polygon test in plane coordinates.
-  const auto [e1, e2] = plane_basis(plane.normal_C);
+  Eigen::Vector3f e1, e2;
+  std::tie(e1, e2) = plane_basis(plane.normal_C);
   std::vector<Eigen::Vector2f> hull;
   for (const auto& q : scene.table_hull_C) hull.emplace_back(q.dot(e1), q.dot(e2));
   float orientation = 0;

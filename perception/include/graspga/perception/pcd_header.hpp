@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// The header of a PCD file (format v0.7, PCL's), parsed and checked by the project before
-/// PCL's reader sees the file: PCL's reader crashes on some malformed headers and allocates
-/// what the header declares before it looks at the file's size.
+/// PCD files (format v0.7, PCL's) read by the project: the header parsed and checked, then
+/// the data (ascii, binary, binary_compressed) read into memory bounded by the file's size.
+/// PCL's own reader is not used for input: it crashes on some malformed headers, allocates
+/// what a header declares before it looks at the file's size, and over-reads a malformed
+/// compressed block (issue 18; fuzzing found all three).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,5 +35,12 @@ struct PcdHeader {
 /// two sizes against the file and each other; ascii: at least two bytes per value).
 /// @throws Error(kBadInput) naming the file, the line or field, what was expected and found.
 PcdHeader check_pcd_header(const std::string& path);
+
+/// The points of a checked file, point-major (`points x point_step` bytes, the fields in
+/// header order, each value little-endian as in the file; ascii values converted to their
+/// declared type). binary_compressed is unpacked with the project's bounds-checked LZF
+/// decoder. @throws Error(kBadInput) naming the file: truncated or malformed data, an ascii
+/// value that is not a number of its field's type.
+std::vector<std::uint8_t> read_pcd_data(const std::string& path, const PcdHeader& header);
 
 }  // namespace graspga
