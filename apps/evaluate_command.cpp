@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "graspga/core/atomic_file.hpp"
+#include "graspga/core/output_folder.hpp"
 #include "graspga/core/error.hpp"
 #include "param_binding.hpp"
 
@@ -62,16 +63,17 @@ int run_evaluate(EvaluateOptions& o) {
   o.params.search.threads = o.params.search.thread_count();
   std::vector<BenchmarkConfig> configs;
   for (const auto& c : o.configs) configs.push_back(parse_benchmark_config(c, o.params));
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
+  // Checked before any work: writable, and nothing there that graspga did not write.
+  OutputFolder out(o.out, {"results.csv", "candidates.csv", "summary.md", "pictures/*"}, {});
   // Each table is written to a temporary file beside it and renamed into place when the
   // run has finished: an interrupted run leaves the previous tables whole.
-  AtomicFile results(o.out + "/results.csv"), candidates(o.out + "/candidates.csv");
+  AtomicFile results(out.file("results.csv")), candidates(out.file("candidates.csv"));
   std::ofstream csv(results.temp_path());
   if (!csv) throw Error(ErrorKind::kOutput, o.out + "/results.csv: cannot write");
   csv << csv_header(static_cast<const BenchmarkRow*>(nullptr));
   if (o.pictures) {
     b.pictures_dir = o.out + "/pictures";
+    std::error_code ec;
     fs::create_directories(b.pictures_dir, ec);
   }
   std::ofstream cand_csv;
@@ -95,8 +97,9 @@ int run_evaluate(EvaluateOptions& o) {
   if (!csv || (b.all_candidates && !cand_csv)) throw Error(ErrorKind::kOutput, o.out + ": cannot write the results");
   results.commit();
   if (b.all_candidates) candidates.commit();
+  if (o.pictures) out.adopt("pictures/*");
   const std::string md = summary.markdown();
-  write_file_atomically(o.out + "/summary.md", md);
+  write_file_atomically(out.file("summary.md"), md);
   std::cout << md;
   return 0;
 }

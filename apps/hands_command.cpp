@@ -34,7 +34,7 @@ int run_hands(const HandsOptions& o) {
         std::cout << std::left << std::setw(12) << h.name << std::setw(6) << h.dof_count() << std::setw(13)
                   << h.eigengrasp_count() << std::setw(10) << h.contacts.size() << std::setw(8) << h.links.size()
                   << path << "\n";
-      } catch (const Error& e) {
+      } catch (const std::exception& e) {  // a bad file on the path is reported and skipped
         std::cout << std::left << std::setw(12) << std::filesystem::path(path).stem().string()
                   << "(does not load: " << e.what() << ")\n";
       }

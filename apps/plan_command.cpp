@@ -385,7 +385,12 @@ int run_plan(PlanOptions& o) {
   o.params.validate();
   PerceptionOptions po = o.perception;
   po.finalize();
-  HandModel hand = load_hand(find_hand(o.hand));  // a bad hand fails before any work
+  const std::string hand_path = find_hand(o.hand);
+  HandModel hand = load_hand(hand_path);  // a bad hand fails before any work
+  // The output folder too: writable, and nothing there that graspga did not write.
+  std::vector<std::string> names = {"grasps.json", "convergence.csv", "convergence.png", "scene.ply"};
+  names.insert(names.end(), segmentation_outputs().begin(), segmentation_outputs().end());
+  OutputFolder out(o.out, names, input_files(po.input, {o.config, hand_path, hand.urdf_path}));
   const auto t0 = Clock::now();
   const Perceived perceived = perceive(po.input, po.seg, po.selector());
   print_perception(perceived, o.quiet);
@@ -393,7 +398,7 @@ int run_plan(PlanOptions& o) {
     std::vector<ObjectModel> models;
     for (const auto& obj : perceived.scene.objects) models.push_back(build_target_model(perceived, obj.id, po.recon));
     json sj = segments_json(po, perceived, models);
-    write_segmentation(o.out, po, perceived, models, sj);
+    write_segmentation(out, perceived, models, sj);
     throw Error(ErrorKind::kUsage, perceived.target_error + " (the segmentation was written to " + o.out + ")");
   }
   const auto t2 = Clock::now();
@@ -408,14 +413,7 @@ int run_plan(PlanOptions& o) {
   bar.finish();
   const auto t6 = Clock::now();
 
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec || !fs::is_directory(o.out)) throw Error(ErrorKind::kOutput, o.out + ": cannot create the output folder");
-  auto out_path = [&](const std::string& name) {
-    const std::string p = (fs::path(o.out) / name).string();
-    check_not_an_input(p, po.input);
-    return p;
-  };
+  auto out_path = [&](const std::string& name) { return out.file(name); };
   const PlanRun run{po, o.params, perceived, model, problem, result};
   json j = grasps_json(run);
   write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));

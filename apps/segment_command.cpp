@@ -160,20 +160,25 @@ void add_segment_command(CLI::App& app, SegmentOptions& o) {
                                  "find the table and the objects on it; write segments.json, labels, "
                                  "object clouds and meshes, and an overlay");
   add_perception_options(*cmd, o.perception);
-  cmd->add_option("--out", o.out, "output folder (created; files in it with the same names are replaced)")->required();
+  cmd->add_option("--out", o.out,
+                  "output folder (created; graspga replaces only files it wrote there itself, listed in "
+                  ".graspga-outputs)")
+      ->required();
   cmd->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
   cmd->add_flag("--print-config", o.print_config, "print the options in force with their units and exit");
   cmd->add_option("--config", o.config, "YAML file with any of these options by long name (flags override it)");
   o.command = cmd;
 }
 
-void check_not_an_input(const std::string& path, const InputSpec& in) {
-  std::error_code ec;
-  for (const std::string& p : {in.path, in.intrinsics_path, in.rgb_path}) {
-    if (p.empty() || !fs::exists(path, ec) || !fs::exists(p, ec)) continue;
-    if (fs::equivalent(path, p, ec))
-      throw Error(ErrorKind::kOutput, path + ": refusing to overwrite an input file (choose another --out folder)");
-  }
+const std::vector<std::string>& segmentation_outputs() {
+  static const std::vector<std::string> names = {"segments.json", "labels.png",   "labels.pcd",   "overlay.png",
+                                                 "view.png",      "object_*.pcd", "object_*.ply", "object_*.obj"};
+  return names;
+}
+
+std::vector<std::string> input_files(const InputSpec& in, std::vector<std::string> extra) {
+  extra.insert(extra.end(), {in.path, in.intrinsics_path, in.rgb_path});
+  return extra;
 }
 
 namespace {
@@ -274,17 +279,9 @@ json segments_json(const PerceptionOptions& po, const Perceived& perceived, cons
   return j;
 }
 
-void write_segmentation(const std::string& out_dir, const PerceptionOptions& po, const Perceived& perceived,
-                        const std::vector<ObjectModel>& models, json& j) {
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir))
-    throw Error(ErrorKind::kOutput, out_dir + ": cannot create the output folder (" + ec.message() + ")");
-  auto out_path = [&](const std::string& name) {
-    const std::string p = (fs::path(out_dir) / name).string();
-    check_not_an_input(p, po.input);
-    return p;
-  };
+void write_segmentation(OutputFolder& out, const Perceived& perceived, const std::vector<ObjectModel>& models,
+                        json& j) {
+  auto out_path = [&](const std::string& name) { return out.file(name); };
   const LoadedInput& input = perceived.input;
   const Scene& scene = perceived.scene;
   for (std::size_t k = 0; k < models.size(); ++k) {
@@ -361,6 +358,8 @@ int run_segment(SegmentOptions& opt) {
   }
   PerceptionOptions po = opt.perception;
   po.finalize();
+  // Checked before any work: writable, and nothing there that graspga did not write.
+  OutputFolder out(opt.out, segmentation_outputs(), input_files(po.input, {opt.config}));
   const auto t0 = Clock::now();
   const Perceived perceived = perceive(po.input, po.seg, po.selector());
   const Scene& scene = perceived.scene;
@@ -377,7 +376,7 @@ int run_segment(SegmentOptions& opt) {
                      {"plane", scene.times.plane_ms},     {"clusters", scene.times.cluster_ms},
                      {"normals", scene.times.normals_ms}, {"labels", scene.times.labels_ms},
                      {"reconstruction", ms(t2, t3)}};
-  write_segmentation(opt.out, po, perceived, models, j);
+  write_segmentation(out, perceived, models, j);
   const auto t4 = Clock::now();
   print_perception(perceived, opt.quiet);
   if (target < 0)

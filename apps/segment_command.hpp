@@ -5,6 +5,8 @@
 #include <array>
 #include <string>
 
+#include "graspga/core/output_folder.hpp"
+
 #include "graspga/perception/perceive.hpp"
 #include "graspga/perception/scene_view.hpp"
 #include "graspga/reconstruction/object_model.hpp"
@@ -45,16 +47,18 @@ int run_segment(SegmentOptions& o);
 nlohmann::json segments_json(const PerceptionOptions& po, const Perceived& perceived,
                              const std::vector<ObjectModel>& models);
 /// Writes segments.json (`j`, with its files added), the labels, the overlay and each
-/// model's clouds and meshes into `out_dir` (created).
-void write_segmentation(const std::string& out_dir, const PerceptionOptions& po, const Perceived& perceived,
-                        const std::vector<ObjectModel>& models, nlohmann::json& j);
+/// model's clouds and meshes into `out`.
+void write_segmentation(OutputFolder& out, const Perceived& perceived, const std::vector<ObjectModel>& models,
+                        nlohmann::json& j);
+/// The names `segment` writes (OutputFolder patterns).
+const std::vector<std::string>& segmentation_outputs();
+/// The files a command reads (its `--out` never writes over them): the input, the
+/// intrinsics and colour image, and `extra` (--config, --hand).
+std::vector<std::string> input_files(const InputSpec& in, std::vector<std::string> extra);
 /// A picture of the scene and `meshes` from a virtual camera (scene_view.hpp): from the
 /// sensor's side when the input's origin is a sensor, else from above the model.
 RgbImage render_view(const Perceived& perceived, const ObjectModel& model, const std::vector<ViewMesh>& meshes);
 /// The plane report on stdout (unless quiet), the warnings on stderr.
 void print_perception(const Perceived& perceived, bool quiet);
-
-/// Refuses to write into `path` when it is one of the user's input files.
-void check_not_an_input(const std::string& path, const InputSpec& in);
 
 }  // namespace graspga::app

@@ -6,6 +6,9 @@ function(graspga_test name)
   target_link_libraries(${name} PRIVATE graspga_evaluation graspga_reconstruction graspga_perception GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRASPGA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_compile_definitions(${name} PRIVATE GRASPGA_SANITIZED=1)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -13,7 +16,7 @@ graspga_test(test_core core/test_random.cpp core/test_atomic_file.cpp)
 graspga_test(test_perception perception/test_io.cpp perception/test_camera.cpp perception/test_segmentation.cpp
              perception/test_any_camera.cpp)
 graspga_test(test_reconstruction reconstruction/test_mesh.cpp reconstruction/test_object_model.cpp evaluation/test_scenegen.cpp)
-graspga_test(test_cli apps/test_cli.cpp apps/test_plan.cpp apps/test_score.cpp)
+graspga_test(test_cli apps/test_cli.cpp apps/test_plan.cpp apps/test_score.cpp apps/test_bad_inputs.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json graspga_planner yaml-cpp)
 add_dependencies(test_cli graspga graspga-make-scenes)
 

@@ -1,7 +1,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <sstream>
@@ -26,9 +28,18 @@ CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const s
   K.height = h;
   for (double v : k)
     if (!std::isfinite(v)) throw Error(ErrorKind::kBadInput, path + ": camera matrix has a value that is not finite");
-  if (w < 0 || h < 0)
+  constexpr int kMaxSide = 100'000;  // pixels: no depth camera comes near it
+  if (w < 0 || h < 0 || w > kMaxSide || h > kMaxSide)
     throw Error(ErrorKind::kBadInput, path + ": image size " + std::to_string(w) + " x " + std::to_string(h) +
-                                          " (expected width and height >= 0)");
+                                          " (expected width and height from 0 to 100000, 0 = not given)");
+  constexpr double kMaxFocal = 1e7, kMaxCentre = 1e6;  // the --fx ... option bounds
+  if (std::abs(K.fx) > kMaxFocal || std::abs(K.fy) > kMaxFocal || std::abs(K.cx) > kMaxCentre ||
+      std::abs(K.cy) > kMaxCentre)
+    throw Error(ErrorKind::kBadInput, path + ": camera matrix out of range (fx=" + std::to_string(K.fx) +
+                                          ", fy=" + std::to_string(K.fy) + ", cx=" + std::to_string(K.cx) +
+                                          ", cy=" + std::to_string(K.cy) +
+                                          "; expected focal lengths up to 1e7 px and a principal point within 1e6 "
+                                          "px)");
   if (!K.valid())
     throw Error(ErrorKind::kBadInput, path + ": camera matrix has non-positive focal lengths (fx=" +
                                           std::to_string(K.fx) + ", fy=" + std::to_string(K.fy) + ")");
@@ -123,9 +134,22 @@ CameraIntrinsics load_ros(const std::string& path) {
 
 CameraIntrinsics load_intrinsics(const std::string& path) {
   check_readable_file(path, "intrinsics file");
-  std::ifstream in(path);
-  std::string first;
-  std::getline(in, first);
+  // A calibration file is a small text file. OpenCV's parser crashes on some binary content
+  // (a NUL inside an XML file, found by fuzzing): anything else is refused first.
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  if (std::filesystem::file_size(path) > kMaxBytes)
+    throw Error(ErrorKind::kBadInput, path + ": an intrinsics file of " +
+                                          std::to_string(std::filesystem::file_size(path)) +
+                                          " bytes (expected a text file under 1 MiB)");
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
+      throw Error(ErrorKind::kBadInput, path + ": byte " + std::to_string(i) + " is a control character (" +
+                                            std::to_string(c) + "): expected a YAML or XML text file");
+  }
+  const std::string first = text.substr(0, text.find('\n'));
   if (first.rfind("%YAML:", 0) == 0 || first.rfind("<?xml", 0) == 0) return load_opencv(path);
   return load_ros(path);
 }

@@ -27,7 +27,20 @@ LoadedInput load_input(const InputSpec& spec) {
                                             ": a depth image needs camera intrinsics: give --intrinsics "
                                             "camera_info.yaml or --fx --fy --cx --cy");
     }
-    if (!spec.rgb_path.empty()) in.rgb = load_rgb_image(spec.rgb_path);
+    // Sizes compared here, where the files are known, so that the message names them.
+    const std::string k_source = spec.intrinsics ? std::string("--fx --fy --cx --cy") : spec.intrinsics_path;
+    if (K.width > 0 && K.height > 0 && (K.width != depth.width || K.height != depth.height))
+      throw Error(ErrorKind::kBadInput, k_source + ": the intrinsics are for " + std::to_string(K.width) + "x" +
+                                            std::to_string(K.height) + " images, but " + spec.path + " is " +
+                                            std::to_string(depth.width) + "x" + std::to_string(depth.height));
+    if (!spec.rgb_path.empty()) {
+      in.rgb = load_rgb_image(spec.rgb_path);
+      if (in.rgb.width != depth.width || in.rgb.height != depth.height)
+        throw Error(ErrorKind::kBadInput, spec.rgb_path + ": colour image is " + std::to_string(in.rgb.width) + "x" +
+                                              std::to_string(in.rgb.height) + " but the depth image " + spec.path +
+                                              " is " + std::to_string(depth.width) + "x" +
+                                              std::to_string(depth.height));
+    }
     in.cloud = depth_to_cloud(depth, K, in.rgb.empty() ? nullptr : &in.rgb);
     in.intrinsics = K;
   } else {

@@ -9,6 +9,7 @@
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
+#include "image_write.hpp"
 
 namespace graspga {
 namespace {
@@ -43,19 +44,24 @@ cv::Mat read_image(const std::string& path, int flags, const std::string& what) 
   return m;
 }
 
-void write_image(const std::string& path, const cv::Mat& m) {
-  AtomicFile file(path);
+}  // namespace
+
+namespace detail {
+
+void write_image(const std::string& path, const cv::Mat& image, const std::string& what) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  std::vector<unsigned char> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(file.temp_path(), m);
-  } catch (const cv::Exception& e) {
+    ok = cv::imencode(ext.empty() ? ".png" : ext, image, bytes);
+  } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot write image");
-  file.commit();
+  if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot encode the " + what);
+  write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
 }
 
-}  // namespace
+}  // namespace detail
 
 DepthImage load_depth_image(const std::string& path, double units_per_m) {
   if (!(units_per_m > 0))
@@ -111,7 +117,7 @@ void save_depth_png_mm(const std::string& path, const DepthImage& depth) {
       const double mm = std::isfinite(z) && z > 0 ? std::round(z * 1000.0) : 0.0;
       m.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::min(mm, 65535.0));
     }
-  write_image(path, m);
+  detail::write_image(path, m, "image");
 }
 
 void save_rgb_png(const std::string& path, const RgbImage& image) {
@@ -121,7 +127,7 @@ void save_rgb_png(const std::string& path, const RgbImage& image) {
       const Rgb8& c = image.pixels[static_cast<std::size_t>(v) * image.width + u];
       m.at<cv::Vec3b>(v, u) = cv::Vec3b(c[2], c[1], c[0]);
     }
-  write_image(path, m);
+  detail::write_image(path, m, "image");
 }
 
 void save_label_png(const std::string& path, int width, int height, const std::vector<std::uint16_t>& labels) {
@@ -130,7 +136,7 @@ void save_label_png(const std::string& path, int width, int height, const std::v
                                 std::to_string(labels.size()));
   cv::Mat m(height, width, CV_16UC1);
   std::memcpy(m.data, labels.data(), labels.size() * sizeof(std::uint16_t));
-  write_image(path, m);
+  detail::write_image(path, m, "image");
 }
 
 }  // namespace graspga

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
+#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
@@ -195,17 +197,24 @@ void fill_normals(pcl::PointCloud<PointT>& out, const Cloud& c) {
 template <typename PointT>
 void write_pcd(const std::string& path, const pcl::PointCloud<PointT>& cloud) {
   QuietPcl quiet;
-  // PCL's compressed writer refuses an empty cloud; ASCII writes a valid empty file.
-  AtomicFile file(path);
-  int rc = -1;
+  // Encoded in memory and written through write_file_atomically (every write checked: a
+  // full disk is an error, not a truncated file). PCL's compressed writer refuses an empty
+  // cloud: an empty cloud is an ASCII header with no points.
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(cloud, blob);
+  pcl::PCDWriter writer;
+  std::ostringstream bytes;
+  int rc = 0;
   try {
-    rc = cloud.empty() ? pcl::io::savePCDFileASCII(file.temp_path(), cloud)
-                       : pcl::io::savePCDFileBinaryCompressed(file.temp_path(), cloud);
+    if (cloud.empty())
+      bytes << writer.generateHeaderASCII(blob, cloud.sensor_origin_, cloud.sensor_orientation_) << "DATA ascii\n";
+    else
+      rc = writer.writeBinaryCompressed(bytes, blob, cloud.sensor_origin_, cloud.sensor_orientation_);
   } catch (const std::exception&) {
     rc = -1;
   }
-  if (rc != 0) throw Error(ErrorKind::kOutput, path + ": cannot write PCD file");
-  file.commit();
+  if (rc != 0) throw Error(ErrorKind::kOutput, path + ": cannot encode the PCD file");
+  write_file_atomically(path, bytes.str());
 }
 
 }  // namespace

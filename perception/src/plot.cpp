@@ -8,6 +8,7 @@
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
+#include "image_write.hpp"
 
 namespace graspga {
 
@@ -47,14 +48,7 @@ void save_line_plot(const std::string& path, const std::string& title, const std
   cv::putText(img, title, {L, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, xlabel, {W / 2 - 60, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, ylabel, {8, T - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  AtomicFile file(path);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(file.temp_path(), img);
-  } catch (const cv::Exception&) {
-  }
-  if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot write plot");
-  file.commit();
+  detail::write_image(path, img, "plot");
 }
 
 std::size_t draw_points(RgbImage& image, const CameraIntrinsics& K, const std::vector<Eigen::Vector3f>& pts,

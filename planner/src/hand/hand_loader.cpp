@@ -39,6 +39,20 @@ Eigen::Vector3d vec3(const YAML::Node& n, const std::string& file, const std::st
   return v;
 }
 
+/// A hand's link is smaller than a metre: a larger shape is a unit error (millimetres for
+/// metres), and its collision samples would grow with its area without bound.
+constexpr double kMaxShapeM = 1.0;
+
+void check_shape_size(const CollisionShape& s, const std::string& link, const std::string& file) {
+  Eigen::Vector3d extent = s.size;
+  if (s.type == ShapeType::kSphere) extent = Eigen::Vector3d::Constant(2 * s.size[0]);
+  if (s.type == ShapeType::kCylinder) extent = Eigen::Vector3d(2 * s.size[0], 2 * s.size[0], s.size[1]);
+  if (!(extent.minCoeff() >= 0) || !(extent.maxCoeff() <= kMaxShapeM))
+    fail(file, "link '" + link + "': a collision shape of " + std::to_string(extent.x()) + " x " +
+                   std::to_string(extent.y()) + " x " + std::to_string(extent.z()) +
+                   " m (expected sizes from 0 to 1 m: metres, not millimetres?)");
+}
+
 void add_samples(Link& link) {
   std::vector<Eigen::Vector3f> pts;
   for (const auto& s : link.shapes) {
@@ -153,8 +167,24 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
   std::ifstream in(urdf_file);
   if (!in) fail(sidecar, "the URDF '" + urdf_file + "' it names cannot be opened");
   const std::string xml((std::istreambuf_iterator<char>(in)), {});
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  // liburdfdom reports what it could not parse through console_bridge and goes on: a
+  // collision element with a malformed size is dropped, the link kept without a shape. Its
+  // errors are collected here, and any one of them refuses the file.
+  struct Collect : console_bridge::OutputHandler {
+    std::vector<std::string> errors;
+    void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+      if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
+    }
+  } collect;
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+  console_bridge::useOutputHandler(&collect);
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  console_bridge::restorePreviousOutputHandler();
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  if (!collect.errors.empty())
+    fail(urdf_file,
+         "malformed URDF: liburdfdom says: " + collect.errors.front() +
+             (collect.errors.size() > 1 ? " (and " + std::to_string(collect.errors.size() - 1) + " more)" : ""));
   if (!model) fail(urdf_file, "malformed URDF (liburdfdom refused it: check the XML, link and joint names)");
   if (!model->getLink(base)) fail(sidecar, "base_link '" + base + "' is not a link of " + urdf_file);
   // Breadth-first from the base: parents before children.
@@ -213,8 +243,9 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
         default:
           fail(urdf_file, "link '" + ul->name + "': unknown collision geometry");
       }
-      if ((s.size.array() < 0).any() || !s.size.allFinite())
-        fail(urdf_file, "link '" + ul->name + "': negative shape size");
+      if (!s.size.allFinite())
+        fail(urdf_file, "link '" + ul->name + "': a collision shape's size is not a finite number");
+      check_shape_size(s, ul->name, urdf_file);
       link.shapes.push_back(s);
     }
     hand.links.push_back(std::move(link));
@@ -275,6 +306,10 @@ static void check_numbers(const HandModel& hand, const std::string& sidecar) {
       finite(s.size.allFinite(), hand.urdf_path, "link '" + l.name + "': a collision shape's size");
       finite(s.X_LS.matrix().allFinite(), hand.urdf_path, "link '" + l.name + "': a collision shape's origin");
     }
+  for (const auto& j : hand.joints)
+    if (j.type != JointType::kFixed && !(j.upper - j.lower <= 100))
+      fail(hand.urdf_path,
+           "joint '" + j.name + "': a range of " + std::to_string(j.upper - j.lower) + " (at most 100 rad or m)");
   for (const auto& j : hand.joints) {
     finite(j.X_PJ.matrix().allFinite(), hand.urdf_path, "joint '" + j.name + "': its origin");
     finite(j.axis.allFinite(), hand.urdf_path, "joint '" + j.name + "': its axis");
@@ -461,8 +496,13 @@ std::vector<std::string> list_hands() {
     std::vector<std::string> here;
     for (const auto& e : fs::directory_iterator(d, ec)) {
       if (e.path().extension() != ".yaml" && e.path().extension() != ".yml") continue;
+      // Regular files only (a FIFO would block the listing), and only their head: the
+      // format line comes first in every hand file.
+      if (!e.is_regular_file(ec)) continue;
       std::ifstream in(e.path());
-      std::string text((std::istreambuf_iterator<char>(in)), {});
+      std::string text(4096, '\0');
+      in.read(&text[0], static_cast<std::streamsize>(text.size()));
+      text.resize(static_cast<std::size_t>(in.gcount()));
       if (text.find("graspga.hand/1") != std::string::npos) here.push_back(e.path().string());
     }
     std::sort(here.begin(), here.end());

@@ -218,10 +218,11 @@ void visit(V& v, SearchParams& p) {
           0.0, 1e4);
   v.value("evaluations", p.evaluations,
           "evaluation budget (0 with no --generations: the default, " +
-              std::to_string(SearchParams::kDefaultEvaluations) + ")",
-          std::int64_t{0}, std::int64_t{1} << 40);
+              std::to_string(SearchParams::kDefaultEvaluations) + "; at most 100 times the paper's 1M: the " +
+              "convergence history grows with the budget)",
+          std::int64_t{0}, std::int64_t{100'000'000});
   v.value("generations", p.generations, "generation budget (one generation = n + 2 evaluations; 0: not set)",
-          std::int64_t{0}, std::int64_t{1} << 40);
+          std::int64_t{0}, std::int64_t{1'000'000});
   v.value("time-limit", p.seconds,
           "stop the search after this many seconds (0: none; makes results "
           "machine-dependent)",
