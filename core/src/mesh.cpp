@@ -103,7 +103,7 @@ void save_obj(const std::string& path, const TriangleMesh& m) {
   for (const auto& v : m.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
   for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
   out.close();
-  if (!out) throw Error(ErrorKind::kOutput, path + ": write failed");
+  if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write (writing failed: is the disk full?)");
   file.commit();
 }
 
@@ -126,7 +126,7 @@ void save_ply(const std::string& path, const TriangleMesh& m) {
     out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(int));
   }
   out.close();
-  if (!out) throw Error(ErrorKind::kOutput, path + ": write failed");
+  if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write (writing failed: is the disk full?)");
   file.commit();
 }
 

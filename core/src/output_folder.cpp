@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <fnmatch.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +48,16 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> patterns, s
   ::close(fd);
   ::unlink(probe.c_str());
   if (!wrote) refuse(dir_, std::string("cannot write in the output folder (") + std::strerror(errno) + ")");
+
+  // A killed run leaves its temporaries (AtomicFile's `.<stem>.partial-<pid>-<n><ext>`): those
+  // of processes that no longer run are removed.
+  for (const auto& e : fs::directory_iterator(dir_, ec)) {
+    const std::string n = e.path().filename().string();
+    const std::size_t at = n.find(".partial-");
+    if (n.empty() || n[0] != '.' || at == std::string::npos) continue;
+    const long pid = std::strtol(n.c_str() + at + 9, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
+  }
 
   std::ifstream list(fs::path(dir_) / kListName);
   for (std::string line; std::getline(list, line);)

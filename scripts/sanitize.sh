@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The sanitizer checks, run by the README's test command after the plain suite
+# (scripts/test.sh), bounded in time:
+#  1. build-san/: clang, AddressSanitizer + UndefinedBehaviorSanitizer (every UB report is
+#     an error), with libFuzzer's coverage instrumentation; the whole test suite runs there
+#     (the bad-input corpus and the fuzz replays of the seeds and kept crashes included),
+#     then each libFuzzer harness for FUZZ_SECONDS (default 20).
+#  2. build-tsan/: gcc, ThreadSanitizer, only the planner's tests (the only threaded code:
+#     the evaluation pool), filtered to the tests that plan with several threads.
+# Debian's PCL needs -DEIGEN_MALLOC_ALREADY_ALIGNED=1 under ASan: else Eigen's aligned
+# allocator and PCL's free() disagree and ASan reports a false alarm in ~PointCloud.
+#   bash scripts/sanitize.sh            (both)
+#   bash scripts/sanitize.sh asan|tsan  (one)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=$(nproc 2>/dev/null || echo 2)
+WHICH=${1:-all}
+FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+t0=$(date +%s)
+# clang and its sanitizer and libFuzzer runtimes (Debian 12: clang 14).
+bash scripts/apt-install.sh clang libclang-rt-14-dev
+stamp() { echo "sanitize: $1 ($(($(date +%s) - t0)) s)"; }
+
+if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
+  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+  cmake -S . -B build-san -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DCMAKE_CXX_FLAGS="$SAN -DEIGEN_MALLOC_ALREADY_ALIGNED=1" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
+    -DGRASPGA_FUZZ=ON -DGRASPGA_BUILD_BENCH=OFF > /dev/null
+  cmake --build build-san -j"$JOBS"
+  stamp "ASan+UBSan build done"
+  # detect_leaks=0: PCL, VTK and OpenCV keep static allocations to exit; leaks are not
+  # what this run looks for. The suppressions file says why each entry is there.
+  export ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/ubsan.supp
+  ctest --test-dir build-san --output-on-failure -j"$JOBS" --timeout 900
+  stamp "ASan+UBSan test suite passed"
+  bash scripts/fuzz.sh "$FUZZ_SECONDS"
+  stamp "fuzzing ${FUZZ_SECONDS} s per harness found nothing"
+fi
+
+if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" \
+    -DGRASPGA_BUILD_BENCH=OFF > /dev/null
+  cmake --build build-tsan -j"$JOBS" --target test_planner
+  stamp "TSan build done"
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
+  build-tsan/bin/test_planner --gtest_filter='*Thread*:*thread*:*Determin*:Plan.*'
+  stamp "TSan planner tests passed"
+fi
