@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -157,7 +158,15 @@ int run_score(const ScoreOptions& o) {
   const GraspProblem problem(hand, std::move(geometry), pp);
   const GraspScore s = score_grasp(problem, X_OB, dofs, WrenchQualityParams{o.friction, 8});
   const bool free = !s.collision.object && !s.collision.table;
-  if (!o.picture.empty()) write_picture(o.picture, hand, problem, X_OB, dofs, s, o.table);
+  if (!o.picture.empty()) {
+    std::error_code ec;
+    for (const std::string& in : {o.object, o.from, o.hand})
+      if (!in.empty() && std::filesystem::exists(in, ec) && std::filesystem::exists(o.picture, ec) &&
+          std::filesystem::equivalent(in, o.picture, ec))
+        throw Error(ErrorKind::kOutput, o.picture + ": --picture names an input of this command: refusing to "
+                                                    "overwrite it");
+    write_picture(o.picture, hand, problem, X_OB, dofs, s, o.table);
+  }
   const bool closed_free = !s.closed_collision.object && !s.closed_collision.table;
 
   if (o.json) {

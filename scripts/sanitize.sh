@@ -29,11 +29,20 @@ if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
     -DGRASPGA_FUZZ=ON -DGRASPGA_BUILD_BENCH=OFF > /dev/null
   cmake --build build-san -j"$JOBS"
   stamp "ASan+UBSan build done"
+  # The real PCL clouds that scripts/test.sh fetched into build/ serve this tree's tests too.
+  [ -d build/external ] && ln -sfn ../build/external build-san/external
   # detect_leaks=0: PCL, VTK and OpenCV keep static allocations to exit; leaks are not
   # what this run looks for. The suppressions file says why each entry is there.
   export ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/ubsan.supp
-  ctest --test-dir build-san --output-on-failure -j"$JOBS" --timeout 900
+  # Left out here, not in the plain run: the whole-pipeline plans that take 100 to 260 s each
+  # under ASan (29 min for the suite with them, measured); the same code runs under ASan in
+  # the smaller plan tests, the bad-input corpus and the CLI tests.
+  HEAVY='Plan\.RealKinectFrame|Plan\.DefaultsRankExecuted|Plan\.DepthImageAndItsPcd|Plan\.TheBundledSample'
+  HEAVY+='|Optimizers\.GaBeatsTheRandom|Plan\.OverlayLandsTheHand|Evaluate\.RunsOnASmallSceneSet'
+  HEAVY+='|Plan\.PaperPresetAndOtherObjectives|Plan\.WarningsArePrintedAndWritten|Plan\.RealMugRecording'
+  HEAVY+='|Outputs\.AFullDisk'
+  ctest --test-dir build-san --output-on-failure -j"$JOBS" --timeout 900 -E "$HEAVY"
   stamp "ASan+UBSan test suite passed"
   bash scripts/fuzz.sh "$FUZZ_SECONDS"
   stamp "fuzzing ${FUZZ_SECONDS} s per harness found nothing"
@@ -46,6 +55,9 @@ if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
   cmake --build build-tsan -j"$JOBS" --target test_planner
   stamp "TSan build done"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
-  build-tsan/bin/test_planner --gtest_filter='*Thread*:*thread*:*Determin*:Plan.*'
+  # The tests that run the evaluation pool with several threads (plans with threads = 2,
+  # optimisers compared across thread counts); the real-recording plans add only PCL.
+  build-tsan/bin/test_planner \
+    --gtest_filter='*ThreadCount*:Refinement.*Threads:Plan.Defaults*:Plan.ThePaperPreset*:Plan.SaysWhen*:Plan.OneFriction*'
   stamp "TSan planner tests passed"
 fi

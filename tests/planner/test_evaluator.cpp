@@ -118,7 +118,10 @@ TEST(Quality, SurfaceClosestPointIsExactNearTheSurfaceAndBoundedBeyond) {
   double worst_far = 0;
   int near = 0;
   for (int k = 0; k < 4000; ++k) {
-    const Eigen::Vector3f q(U(rng), U(rng), Z(rng));
+    // Drawn in a fixed order (function arguments have none: gcc and clang differ), the
+    // order gcc used, so the sample is the one the threshold below was set on.
+    const float z = Z(rng), y = U(rng), x = U(rng);
+    const Eigen::Vector3f q(x, y, z);
     const float exact = (closest_point_on_mesh(q, mesh) - q).norm();
     const Eigen::Vector3f got_p = field.nearest(q);
     const float got = (got_p - q).norm();

@@ -45,7 +45,12 @@ class FreeSpace {
   // kDirections
   float bin_ = 0.004f;
   std::unordered_map<std::int64_t, float> range_;  ///< nearest range per direction bin
-  std::int64_t key(int a, int b) const { return (static_cast<std::int64_t>(a) << 32) ^ static_cast<std::uint32_t>(b); }
+  /// The two bin indices packed into one key (shifted as unsigned: a left shift of a negative
+  /// value is undefined before C++20; UBSan found it). Same keys as before on two's complement.
+  std::int64_t key(int a, int b) const {
+    return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+                                     static_cast<std::uint32_t>(b));
+  }
 };
 
 }  // namespace graspga
