@@ -52,9 +52,10 @@ if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
   cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" \
     -DGRASPGA_BUILD_BENCH=OFF > /dev/null
+  # Set for the build too: gtest's test discovery runs the binary after linking it.
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
   cmake --build build-tsan -j"$JOBS" --target test_planner
   stamp "TSan build done"
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
   # The tests that run the evaluation pool with several threads (plans with threads = 2,
   # optimisers compared across thread counts); the real-recording plans add only PCL.
   build-tsan/bin/test_planner \

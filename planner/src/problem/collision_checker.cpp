@@ -8,7 +8,12 @@ struct CollisionChecker::Impl {
   const HandModel* hand = nullptr;
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> object;
   bool table = true;
-  std::vector<std::vector<std::shared_ptr<fcl::CollisionGeometryd>>> link_shapes;  // per link
+  // Prototypes built once, here, on one thread: FCL's CollisionObject constructor writes the
+  // shared geometry's local bounding box (computeLocalAABB), so constructing objects of one
+  // geometry in several threads is a data race (ThreadSanitizer found it). check() copies
+  // them (the copy writes nothing shared) and moves the copies.
+  std::vector<std::vector<fcl::CollisionObjectd>> link_objects;  // per link, per shape
+  std::unique_ptr<fcl::CollisionObjectd> object_proto, table_proto;
 };
 
 namespace {
@@ -62,10 +67,14 @@ CollisionChecker::CollisionChecker(const HandModel& hand, const TriangleMesh& me
   impl_->table = with_table;
   if (!mesh.empty()) impl_->object = make_bvh(mesh);
   for (const auto& link : hand.links) {
-    std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;
-    for (const auto& s : link.shapes) shapes.push_back(make_shape(s));
-    impl_->link_shapes.push_back(std::move(shapes));
+    std::vector<fcl::CollisionObjectd> objects;
+    for (const auto& s : link.shapes) objects.emplace_back(make_shape(s), fcl::Transform3d::Identity());
+    impl_->link_objects.push_back(std::move(objects));
   }
+  if (impl_->object)
+    impl_->object_proto = std::make_unique<fcl::CollisionObjectd>(impl_->object, fcl::Transform3d::Identity());
+  auto halfspace = std::make_shared<fcl::Halfspaced>(fcl::Vector3d(0, 0, 1), 0.0);  // solid below z = 0
+  impl_->table_proto = std::make_unique<fcl::CollisionObjectd>(halfspace, fcl::Transform3d::Identity());
 }
 
 CollisionChecker::~CollisionChecker() = default;
@@ -75,14 +84,14 @@ CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = def
 CollisionReport CollisionChecker::check(const HandState& state, bool self_collision) const {
   CollisionReport r;
   const HandModel& hand = *impl_->hand;
-  std::vector<std::vector<fcl::CollisionObjectd>> objs(hand.links.size());
+  std::vector<std::vector<fcl::CollisionObjectd>> objs = impl_->link_objects;
   for (std::size_t l = 0; l < hand.links.size(); ++l)
-    for (std::size_t s = 0; s < hand.links[l].shapes.size(); ++s)
-      objs[l].emplace_back(impl_->link_shapes[l][s], to_fcl(state.X_OL[l] * hand.links[l].shapes[s].X_LS));
-  std::unique_ptr<fcl::CollisionObjectd> object;
-  if (impl_->object) object = std::make_unique<fcl::CollisionObjectd>(impl_->object, fcl::Transform3d::Identity());
-  auto halfspace = std::make_shared<fcl::Halfspaced>(fcl::Vector3d(0, 0, 1), 0.0);  // solid below z = 0
-  fcl::CollisionObjectd table(halfspace, fcl::Transform3d::Identity());
+    for (std::size_t s = 0; s < hand.links[l].shapes.size(); ++s) {
+      objs[l][s].setTransform(to_fcl(state.X_OL[l] * hand.links[l].shapes[s].X_LS));
+      objs[l][s].computeAABB();
+    }
+  const fcl::CollisionObjectd* object = impl_->object_proto.get();
+  const fcl::CollisionObjectd& table = *impl_->table_proto;
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
     bool hit = false;
     for (const auto& o : objs[l]) {
