@@ -286,8 +286,8 @@ PlyData read_ply(const std::string& path) {
           const bool unit = ply_size(e.props[static_cast<std::size_t>(ir)].type) >= 4;  // float colours in [0, 1]
           Rgb8 c;
           for (int a = 0; a < 3; ++a)
-            c[static_cast<std::size_t>(a)] =
-                static_cast<std::uint8_t>(std::clamp(unit ? 255.0 * rgb[a] : rgb[a], 0.0, 255.0));
+            c[static_cast<std::size_t>(a)] = static_cast<std::uint8_t>(  // NaN: 0 (casting it is UB)
+                std::isnan(rgb[a]) ? 0.0 : std::clamp(unit ? 255.0 * rgb[a] : rgb[a], 0.0, 255.0));
           out.colors.push_back(c);
         }
         if (normals) out.normals.push_back(nv);

@@ -150,8 +150,14 @@ CameraIntrinsics load_intrinsics(const std::string& path) {
                                             std::to_string(c) + "): expected a YAML or XML text file");
   }
   const std::string first = text.substr(0, text.find('\n'));
-  if (first.rfind("%YAML:", 0) == 0 || first.rfind("<?xml", 0) == 0) return load_opencv(path);
-  return load_ros(path);
+  try {
+    if (first.rfind("%YAML:", 0) == 0 || first.rfind("<?xml", 0) == 0) return load_opencv(path);
+    return load_ros(path);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // OpenCV's parser throws std::length_error on some bytes (fuzzing)
+    throw Error(ErrorKind::kBadInput, path + ": malformed intrinsics file (" + e.what() + ")");
+  }
 }
 
 void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, const std::string& camera_name) {

@@ -1,7 +1,9 @@
 // Image input/output through OpenCV (kept inside this file).
 #include <stdexcept>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -30,6 +32,27 @@ cv::Mat read_image(const std::string& path, int flags, const std::string& what) 
   check_readable_file(path, what);
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  // OpenCV picks its decoder by the file's content, not its name: a ".png" holding JPEG 2000
+  // reached OpenJPEG, which ran for more than 10 s on a fuzzed file. Only the formats the
+  // extension names reach OpenCV.
+  {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char magic[8] = {0};
+    in.read(reinterpret_cast<char*>(magic), 8);
+    const bool png = std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
+    const bool tiff = std::memcmp(magic, "II*\0", 4) == 0 || std::memcmp(magic, "MM\0*", 4) == 0;
+    const bool exr = std::memcmp(magic, "\x76\x2f\x31\x01", 4) == 0;
+    const bool jpeg = magic[0] == 0xff && magic[1] == 0xd8;  // colour images may be JPEG
+    const bool ok = ext == ".png"                       ? png
+                    : (ext == ".tif" || ext == ".tiff") ? tiff
+                    : ext == ".exr"                     ? exr
+                    : (ext == ".jpg" || ext == ".jpeg") ? jpeg
+                                                        : png || tiff || exr || jpeg;
+    if (!ok)
+      throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + ": its content is not a " +
+                                            (ext.empty() ? std::string("PNG, TIFF, EXR or JPEG") : ext.substr(1)) +
+                                            " image (the first bytes do not match)");
+  }
   // OpenCV reads EXR only when this is set before its first use.
   if (ext == ".exr") ::setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
   cv::Mat m;

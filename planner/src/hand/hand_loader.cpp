@@ -164,6 +164,7 @@ std::shared_ptr<const TriangleMesh> load_link_mesh(const std::string& urdf_file,
 }
 
 void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string& base, const std::string& sidecar) {
+  if (!fs::is_regular_file(urdf_file)) fail(sidecar, "the URDF '" + urdf_file + "' it names is not a file");
   std::ifstream in(urdf_file);
   if (!in) fail(sidecar, "the URDF '" + urdf_file + "' it names cannot be opened");
   const std::string xml((std::istreambuf_iterator<char>(in)), {});
@@ -460,6 +461,10 @@ HandModel load_hand(const std::string& path) {
     if (hand.contacts.empty()) fail(path, "a hand needs at least one virtual contact");
   } catch (const YAML::Exception& e) {
     fail(path, std::string("malformed entry: ") + e.what());
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // a read error of a file it names, or the like
+    fail(path, std::string("cannot be loaded: ") + e.what());
   }
   check_numbers(hand, path);
   return hand;
