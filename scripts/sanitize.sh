@@ -35,14 +35,17 @@ if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
   # what this run looks for. The suppressions file says why each entry is there.
   export ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$PWD/scripts/ubsan.supp
-  # Left out here, not in the plain run: the whole-pipeline plans that take 100 to 260 s each
-  # under ASan (29 min for the suite with them, measured); the same code runs under ASan in
-  # the smaller plan tests, the bad-input corpus and the CLI tests.
+  # Left out here, not in the plain run: the whole-pipeline plans and benchmarks that take
+  # 100 to over 300 s each under ASan (29 min for the suite with them, measured); the same
+  # code runs under ASan in the smaller plan tests, the bad-input corpus and the CLI tests.
   HEAVY='Plan\.RealKinectFrame|Plan\.DefaultsRankExecuted|Plan\.DepthImageAndItsPcd|Plan\.TheBundledSample'
   HEAVY+='|Optimizers\.GaBeatsTheRandom|Plan\.OverlayLandsTheHand|Evaluate\.RunsOnASmallSceneSet'
   HEAVY+='|Plan\.PaperPresetAndOtherObjectives|Plan\.WarningsArePrintedAndWritten|Plan\.RealMugRecording'
-  HEAVY+='|Outputs\.AFullDisk'
-  ctest --test-dir build-san --output-on-failure -j"$JOBS" --timeout 900 -E "$HEAVY"
+  HEAVY+='|Outputs\.AFullDisk|Plan\.SaysWhenNoGraspHoldsOrTheBestIsWeak|Benchmark\.TheDefaultPlannerHoldsFarMore'
+  HEAVY+='|Benchmark\.OnTheTruthTheGlassHolds'
+  # The browser tests (label browser) check the page, not memory: the page writer runs under
+  # ASan in every plan and segment test.
+  ctest --test-dir build-san --output-on-failure -j"$JOBS" --timeout 900 -E "$HEAVY" -LE browser
   stamp "ASan+UBSan test suite passed"
   bash scripts/fuzz.sh "$FUZZ_SECONDS"
   stamp "fuzzing ${FUZZ_SECONDS} s per harness found nothing"
