@@ -52,7 +52,7 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
   cmd->add_flag("--pictures", o.pictures,
                 "also write OUT/pictures/*.png per scene and configuration: the pregrasp and the "
                 "hand closed on the true object (orange), the true object (blue) and the model "
-                "(grey, left panel)");
+                "(grey, left panel); and OUT/pictures/*.html, the same scene in 3-D (view.html's page)");
 }
 
 int run_evaluate(EvaluateOptions& o) {

@@ -18,6 +18,7 @@
 #include "graspga/planner/hand/hand_mesh.hpp"
 #include "graspga/planner/plan/planner.hpp"
 #include "param_binding.hpp"
+#include "view_page.hpp"
 #include "yaml_config.hpp"
 
 namespace graspga::app {
@@ -28,7 +29,8 @@ using Clock = std::chrono::steady_clock;
 void add_plan_command(CLI::App& app, PlanOptions& o) {
   auto* cmd = app.add_subcommand("plan",
                                  "segment the scene, model the target object, and plan pregrasps and grasps; "
-                                 "write grasps.json, scene.ply, overlay.png and the convergence history");
+                                 "write grasps.json, view.html (3-D, open it in a browser), scene.ply, overlay.png and "
+                                 "the convergence history");
   o.command = cmd;
   add_perception_options(*cmd, o.perception);
   cmd->add_option("--hand", o.hand, "hand: barrett, human, parallel, a name on GRASPGA_HAND_PATH, or a sidecar .yaml")
@@ -334,6 +336,66 @@ void save_view(const std::string& path, const PlanRun& run) {
   save_rgb_png(path, render_view(run.perceived, run.model, meshes));
 }
 
+/// view.html: the scene, the table, the object model (observed and inferred surface), and
+/// each reported grasp: the hand at its start, the pregrasp, closed, and its contacts.
+void save_plan_page(const std::string& path, const PlanRun& run, const json& j) {
+  const HandModel& hand = run.problem.hand();
+  const Eigen::Isometry3d X_CO = run.model.X_CO.cast<double>();
+  ScenePage page = scene_page(run.perceived, run.model, false);
+  page.title = "graspga plan: " + fs::path(run.perception.input.path).filename().string() + ", " + hand.name;
+  const PlanResult& r = run.result;
+  page.facts.insert(page.facts.begin(),
+                    {{"status", to_string(r.status)},
+                     {"hand", hand.name},
+                     {"search", r.search.planner + ", " + std::to_string(r.search.evaluations) + " evaluations, seed " +
+                                    std::to_string(run.params.search.seed)},
+                     {"object", std::to_string(run.model.points_C.size()) + " model points (" +
+                                    std::to_string(run.model.observed_count()) + " observed), " +
+                                    fixed(1000 * run.problem.object().extent_O_m.z(), 0) + " mm tall"}});
+  if (j.contains("warnings"))
+    for (const auto& w : j["warnings"]) page.notes.push_back(w.get<std::string>());
+  page.meshes.push_back(model_page_mesh(run.model, "object model", {90, 140, 230}, {200, 170, 235}));
+  page.items_heading = "grasps";
+  for (std::size_t k = 0; k < r.grasps.size(); ++k) {
+    const PlannedGrasp& g = r.grasps[k];
+    const json& gj = j["pregrasps"][k];
+    const json& cj = gj["closed_grasp"];
+    PageItem it;
+    it.label = "grasp " + std::to_string(k) + ": Q " + fixed(g.pregrasp.q_mm, 1) + " mm, " +
+               (g.quality.force_closure ? "force closure, eps " + fixed(g.quality.epsilon, 3) : "no force closure");
+    it.facts = {{"Q (pregrasp)", fixed(g.pregrasp.q_mm, 2) + " mm"},
+                {"force closure (model)", g.quality.force_closure ? "yes" : "no"},
+                {"epsilon", fixed(g.quality.epsilon, 4)},
+                {"volume", fixed(g.quality.volume, 6)},
+                {"contacts", std::to_string(g.closed.contacts.size()) + " on " +
+                                 std::to_string(g.closed.contact_links.size()) + " links"},
+                {"on observed / inferred", std::to_string(cj["contacts_on_observed"].get<int>()) + " / " +
+                                               std::to_string(cj["contacts_on_inferred"].get<int>())},
+                {"closed grasp collision-free", g.closed_collision_free ? "yes" : "no"},
+                {"start", fixed(1000 * g.start.distance_m, 0) + " mm back" +
+                              (g.start.clear ? ", clear of the model" : ", NOT clear of the model")},
+                {"approach travelled", fixed(1000 * g.closed.approach_m, 0) + " mm"},
+                {"refined steps", std::to_string(g.refined_steps)}};
+    HandState st = make_state(hand);
+    forward_kinematics(hand, X_CO * g.start.X_OB, g.start.dofs, st);
+    for (auto& m : hand_page_meshes(hand, st, "hand at start", {240, 150, 40}, 0.35f)) it.meshes.push_back(m);
+    forward_kinematics(hand, X_CO * g.pregrasp.X_OB, g.pregrasp.dofs, st);
+    for (auto& m : hand_page_meshes(hand, st, "hand at pregrasp", {235, 205, 60})) it.meshes.push_back(m);
+    forward_kinematics_joints(hand, X_CO * g.closed.X_OB, g.closed.state.joints, st);
+    for (auto& m : hand_page_meshes(hand, st, "hand closed", {60, 190, 90})) it.meshes.push_back(m);
+    PageLines contacts{"contacts (normals, 2 cm)", {}, {220, 30, 30}};
+    for (const auto& c : g.closed.contacts) {
+      const Eigen::Vector3d p = X_CO * c.p_O;
+      contacts.segments_C.push_back(p.cast<float>());
+      contacts.segments_C.push_back((p + 0.02 * (X_CO.linear() * c.n_O)).cast<float>());
+    }
+    it.lines.push_back(std::move(contacts));
+    page.items.push_back(std::move(it));
+  }
+  page.hidden_layers = {"hand at pregrasp"};
+  write_file_atomically(path, render_scene_page(page));
+}
+
 void print_summary(const PlanRun& run, const std::vector<std::string>& warnings, const std::string& grasps_path,
                    double total_ms) {
   const PlanResult& r = run.result;
@@ -388,7 +450,7 @@ int run_plan(PlanOptions& o) {
   const std::string hand_path = find_hand(o.hand);
   HandModel hand = load_hand(hand_path);  // a bad hand fails before any work
   // The output folder too: writable, and nothing there that graspga did not write.
-  std::vector<std::string> names = {"grasps.json", "convergence.csv", "convergence.png", "scene.ply"};
+  std::vector<std::string> names = {"grasps.json", "convergence.csv", "convergence.png", "scene.ply", "view.html"};
   names.insert(names.end(), segmentation_outputs().begin(), segmentation_outputs().end());
   OutputFolder out(o.out, names, input_files(po.input, {o.config, hand_path, hand.urdf_path}));
   const auto t0 = Clock::now();
@@ -424,6 +486,7 @@ int run_plan(PlanOptions& o) {
     save_overlay(out_path("overlay.png"), run);
   else
     save_view(out_path("view.png"), run);
+  save_plan_page(out_path("view.html"), run, j);
   const auto t7 = Clock::now();
   j["timings_ms"] = {{"load", perceived.load_ms},    {"segmentation", perceived.segment_ms},
                      {"reconstruction", ms(t2, t3)}, {"problem_setup", ms(t3, t4)},

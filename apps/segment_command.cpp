@@ -10,6 +10,7 @@
 #include "graspga/core/error.hpp"
 #include "graspga/core/mesh.hpp"
 #include "graspga/perception/io.hpp"
+#include "view_page.hpp"
 #include "yaml_config.hpp"
 
 namespace graspga::app {
@@ -157,7 +158,7 @@ TargetSelector PerceptionOptions::selector() const {
 
 void add_segment_command(CLI::App& app, SegmentOptions& o) {
   auto* cmd = app.add_subcommand("segment",
-                                 "find the table and the objects on it; write segments.json, labels, "
+                                 "find the table and the objects on it; write segments.json, view.html (3-D), labels, "
                                  "object clouds and meshes, and an overlay");
   add_perception_options(*cmd, o.perception);
   cmd->add_option("--out", o.out,
@@ -171,8 +172,9 @@ void add_segment_command(CLI::App& app, SegmentOptions& o) {
 }
 
 const std::vector<std::string>& segmentation_outputs() {
-  static const std::vector<std::string> names = {"segments.json", "labels.png",   "labels.pcd",   "overlay.png",
-                                                 "view.png",      "object_*.pcd", "object_*.ply", "object_*.obj"};
+  static const std::vector<std::string> names = {"segments.json", "labels.png",   "labels.pcd",
+                                                 "overlay.png",   "view.png",     "view.html",
+                                                 "object_*.pcd",  "object_*.ply", "object_*.obj"};
   return names;
 }
 
@@ -320,28 +322,20 @@ void write_segmentation(OutputFolder& out, const Perceived& perceived, const std
     save_rgb_png(out_path("view.png"), render_view(perceived, models[static_cast<std::size_t>(shown)], meshes));
     j["files"]["view"] = "view.png";
   }
+  if (!models.empty()) {
+    const std::string input_path = j["input"]["path"].get<std::string>();
+    write_file_atomically(out_path("view.html"), render_scene_page(segmentation_page(input_path, perceived, models)));
+    j["files"]["page"] = "view.html";
+  }
   write_file_atomically(out_path("segments.json"), j.dump(2) + '\n');
 }
 
 RgbImage render_view(const Perceived& perceived, const ObjectModel& model, const std::vector<ViewMesh>& meshes) {
-  const Eigen::Vector3f up_C = model.X_CO.linear().col(2);
-  const Eigen::Vector3f target_C = model.X_CO * Eigen::Vector3f(0, 0, 0.5f * model.extent_O.z());
-  const bool from_origin =
-      perceived.scene.has_table && (perceived.input.cloud.organized() || perceived.free_space.known());
-  const float distance = std::max(0.45f, 5.f * model.radius_m);
-  const CameraIntrinsics K = [] {
-    CameraIntrinsics k;
-    k.fx = k.fy = 525;
-    k.cx = 319.5;
-    k.cy = 239.5;
-    k.width = 640;
-    k.height = 480;
-    return k;
-  }();
+  const PageView v = virtual_view(perceived, model);
   const Cloud empty;
   const bool mesh_input = perceived.input.kind == InputKind::kMesh;
   return render_scene_view(mesh_input ? empty : perceived.input.cloud, perceived.scene.labels, perceived.target, meshes,
-                           view_camera(target_C, up_C, from_origin, distance), K);
+                           v.X_CV, v.K);
 }
 
 void print_perception(const Perceived& perceived, bool quiet) {

@@ -46,7 +46,7 @@ int run_segment(SegmentOptions& o);
 /// segments.json (docs/formats.md) of a perceived scene; `models` one per object, or empty.
 nlohmann::json segments_json(const PerceptionOptions& po, const Perceived& perceived,
                              const std::vector<ObjectModel>& models);
-/// Writes segments.json (`j`, with its files added), the labels, the overlay and each
+/// Writes segments.json (`j`, with its files added), the labels, the overlay, view.html and each
 /// model's clouds and meshes into `out`.
 void write_segmentation(OutputFolder& out, const Perceived& perceived, const std::vector<ObjectModel>& models,
                         nlohmann::json& j);

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake git pkg-config
   libpcl-dev libopencv-dev libeigen3-dev libfcl-dev libccd-dev
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev liburdfdom-dev libqhull-dev
-  libgtest-dev libbenchmark-dev)
+  libgtest-dev libbenchmark-dev libjs-three)
 
 bash scripts/apt-install.sh "${PACKAGES[@]}"
 

@@ -4,6 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# The browser tests of view.html (tests/viewer) need a headless browser: Debian's Chromium.
+bash scripts/apt-install.sh chromium
 bash scripts/fetch-pcl-data.sh || echo "test: python3-pcl data unavailable; the tests that need it will skip"
 JOBS=$(nproc 2>/dev/null || echo 2)
 ctest --test-dir build --output-on-failure -j"$JOBS"

@@ -30,3 +30,11 @@ target_link_libraries(test_planner PRIVATE graspga_planner)
 graspga_test(test_hot_path planner/test_no_allocation.cpp)
 target_link_libraries(test_hot_path PRIVATE graspga_planner)
 add_subdirectory(fuzz)
+
+# view.html in a real browser: headless Chromium (Debian's package) driven over the DevTools
+# protocol by tests/viewer/check_view.py; skipped (77) where Chromium is not installed.
+foreach(case plan_depth_image segment_objects plan_mesh plan_unorganized evaluate_pictures)
+  add_test(NAME Viewer.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_case.sh ${case} $<TARGET_FILE:graspga> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS browser)
+endforeach()

@@ -6,10 +6,13 @@
 #include <iomanip>
 #include <sstream>
 
+#include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/evaluation/ground_truth.hpp"
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/io.hpp"
+#include "graspga/perception/scene_page.hpp"
+#include "graspga/perception/scene_view.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/planner/hand/hand_mesh.hpp"
 #include "graspga/planner/plan/planner.hpp"
@@ -57,6 +60,68 @@ void save_scene_picture(const std::string& path, const HandModel& hand, const Pl
                                                             : hand_object(p.start.X_OB, p.start.dofs, false)},
                              target, 0.7f, K, 0.5f);
   save_rgb_png(path, side_by_side(a, b));
+}
+
+/// The same as a view.html page (frame O): the model (observed surface grey, inferred
+/// orange) or, with --oracle, the truth planned on; the truth (blue); the true table; and two
+/// entries: the grasp as planned on the model, and as executed on the truth.
+void save_scene_page(const std::string& path, const std::string& title, const HandModel& hand, const PlannedGrasp& p,
+                     const GroundTruthVerdict& v, const ObjectModel* model, const TriangleMesh& model_O,
+                     const TriangleMesh& truth_O, const Eigen::Vector4d& table_O) {
+  ScenePage page;
+  page.title = title;
+  PageMesh planned{"object model (planned on)", model_O, {175, 175, 175}, 0.55f, false};
+  if (model) {  // vertices more than 1 cm from every observed point: inferred
+    std::vector<Eigen::Vector3f> vertices_C = model->mesh_C.vertices;
+    const std::vector<bool> seen = near_observed_C(*model, vertices_C, 0.01f);
+    for (bool b : seen) planned.mesh_C.vertex_colors.push_back(b ? Rgb8{175, 175, 175} : Rgb8{240, 170, 90});
+  }
+  page.meshes.push_back(std::move(planned));
+  page.meshes.push_back({"ground truth", truth_O, {120, 170, 230}, 1.f, false});
+  // The true table: a 40 cm square about the object's foot, on the plane n . p + d = 0.
+  const Eigen::Isometry3f X_OT = table_frame(table_O).inverse().cast<float>();
+  TriangleMesh table;
+  for (const auto& [x, y] : {std::pair<float, float>{-0.2f, -0.2f}, {0.2f, -0.2f}, {0.2f, 0.2f}, {-0.2f, 0.2f}})
+    table.vertices.push_back(X_OT * Eigen::Vector3f(x, y, 0));
+  table.triangles = {{0, 1, 2}, {0, 2, 3}};
+  page.meshes.push_back({"table (true)", table, {190, 195, 215}, 0.45f, false});
+  float top = 0;
+  for (const auto& q : truth_O.vertices) top = std::max(top, q.z());
+  page.view.orbit_target_C = Eigen::Vector3f(0, 0, 0.5f * top);
+  page.view.K = scenegen::centred_intrinsics(640, 480, 525);
+  page.view.X_CV = view_camera(page.view.orbit_target_C, Eigen::Vector3f::UnitZ(), false, 0.7f);
+  page.facts = {{"frame", "the model's object frame O (metres)"},
+                {"verdict on the truth", v.success() ? "holds" : "fails"},
+                {"start collision-free on the truth",
+                 v.pregrasp_collision_free ? "yes" : "no (" + v.pregrasp_collision + ")"},
+                {"force closure on the truth", v.force_closure ? "yes" : "no"},
+                {"epsilon on the truth", std::to_string(v.epsilon)},
+                {"contacts on the truth", std::to_string(v.contacts)}};
+  page.items_heading = "the grasp";
+  HandState st = make_state(hand);
+  PageItem on_model{"as planned on the model: " + std::string(p.holds() ? "holds" : "does not hold"),
+                    {{"Q (pregrasp)", std::to_string(p.pregrasp.q_mm) + " mm"},
+                     {"force closure on the model", p.quality.force_closure ? "yes" : "no"},
+                     {"epsilon on the model", std::to_string(p.quality.epsilon)},
+                     {"contacts on the model", std::to_string(p.closed.contacts.size())}},
+                    {},
+                    {}};
+  forward_kinematics(hand, p.start.X_OB, p.start.dofs, st);
+  for (auto& m : hand_page_meshes(hand, st, "hand at start", {240, 150, 40}, 0.35f)) on_model.meshes.push_back(m);
+  forward_kinematics_joints(hand, p.closed.X_OB, p.closed.state.joints, st);
+  for (auto& m : hand_page_meshes(hand, st, "hand closed", {60, 190, 90})) on_model.meshes.push_back(m);
+  page.items.push_back(std::move(on_model));
+  PageItem on_truth{std::string("executed on the truth: ") + (v.success() ? "holds" : "fails"), {}, {}, {}};
+  forward_kinematics(hand, p.start.X_OB, p.start.dofs, st);
+  for (auto& m : hand_page_meshes(hand, st, "hand at start", {240, 150, 40}, 0.35f)) on_truth.meshes.push_back(m);
+  if (v.closed_joints.size()) {
+    forward_kinematics_joints(hand, v.closed_X_OB, v.closed_joints, st);
+    for (auto& m : hand_page_meshes(hand, st, "hand closed", v.success() ? Rgb8{60, 190, 90} : Rgb8{220, 70, 60}))
+      on_truth.meshes.push_back(m);
+  }
+  page.items.push_back(std::move(on_truth));
+  page.selected_item = 1;
+  write_file_atomically(path, render_scene_page(page));
 }
 
 /// One generated scene, segmented and modelled, with its truth in the model's frame O.
@@ -261,6 +326,10 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
                   std::replace(name.begin(), name.end(), ':', '-');
                   save_scene_picture(bp.pictures_dir + "/" + name, hand, best, v, bp.oracle ? truth_T : model_O,
                                      judged_mesh);
+                  std::string page = name.substr(0, name.size() - 4) + ".html";
+                  save_scene_page(bp.pictures_dir + "/" + page, page.substr(0, page.size() - 5), hand, best, v,
+                                  bp.oracle ? nullptr : &scene.model, bp.oracle ? truth_T : model_O, judged_mesh,
+                                  judged_table);
                 }
               }
             }

@@ -648,6 +648,31 @@ std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::
   return out;
 }
 
+std::vector<bool> near_observed_C(const ObjectModel& model, const std::vector<Eigen::Vector3f>& p_C, float radius_m) {
+  auto key = [radius_m](const Eigen::Vector3f& p, int dx, int dy, int dz) {
+    const auto c = [radius_m](float x, int d) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / radius_m)) + d + (1 << 20));
+    };
+    return (c(p.x(), dx) << 42) ^ (c(p.y(), dy) << 21) ^ c(p.z(), dz);
+  };
+  std::unordered_multimap<std::uint64_t, std::size_t> grid;
+  for (std::size_t i = 0; i < model.points_C.size(); ++i)
+    if (model.observed[i]) grid.emplace(key(model.points_C[i], 0, 0, 0), i);
+  std::vector<bool> out(p_C.size(), false);
+  for (std::size_t v = 0; v < p_C.size(); ++v)
+    for (int dx = -1; dx <= 1 && !out[v]; ++dx)
+      for (int dy = -1; dy <= 1 && !out[v]; ++dy)
+        for (int dz = -1; dz <= 1 && !out[v]; ++dz) {
+          const auto range = grid.equal_range(key(p_C[v], dx, dy, dz));
+          for (auto it = range.first; it != range.second; ++it)
+            if ((model.points_C[it->second] - p_C[v]).norm() <= radius_m) {
+              out[v] = true;
+              break;
+            }
+        }
+  return out;
+}
+
 MeshMethod parse_mesh_method(const std::string& s) {
   if (s == "hull") return MeshMethod::kConvexHull;
   if (s == "poisson") return MeshMethod::kPoisson;

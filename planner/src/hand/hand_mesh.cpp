@@ -1,11 +1,12 @@
 #include "graspga/planner/hand/hand_mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace graspga {
 
-TriangleMesh hand_mesh(const HandModel& hand, const HandState& state) {
-  TriangleMesh out;
+std::vector<TriangleMesh> hand_link_meshes(const HandModel& hand, const HandState& state) {
+  std::vector<TriangleMesh> out(hand.links.size());
   for (std::size_t l = 0; l < hand.links.size(); ++l)
     for (const auto& s : hand.links[l].shapes) {
       TriangleMesh m;
@@ -27,8 +28,28 @@ TriangleMesh hand_mesh(const HandModel& hand, const HandState& state) {
         m = make_revolution(profile, 16);
       }
       m.transform((state.X_OL[l] * s.X_LS).cast<float>());
-      out.append(m);
+      out[l].append(m);
     }
+  return out;
+}
+
+TriangleMesh hand_mesh(const HandModel& hand, const HandState& state) {
+  TriangleMesh out;
+  for (const auto& m : hand_link_meshes(hand, state)) out.append(m);
+  return out;
+}
+
+std::vector<PageMesh> hand_page_meshes(const HandModel& hand, const HandState& state, const std::string& layer,
+                                       const Rgb8& color, float opacity) {
+  std::vector<PageMesh> out;
+  const std::vector<TriangleMesh> links = hand_link_meshes(hand, state);
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    if (links[l].empty()) continue;
+    const float shade = 0.8f + 0.1f * static_cast<float>(out.size() % 4);  // 0.8, 0.9, 1.0, 1.1
+    Rgb8 c;
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(std::min(255.f, shade * color[k]));
+    out.push_back({layer, links[l], c, opacity, true});
+  }
   return out;
 }
 

@@ -126,6 +126,9 @@ ObjectModel build_target_model(const Perceived& perceived, int id, const Reconst
 /// model point, metres (infinity when nothing was observed). A contact farther than about
 /// the point spacing from every observed point lies on inferred surface.
 std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
+/// For each point given in C (a mesh's vertices): whether an observed model point lies
+/// within `radius_m` (a hash grid of cells of that size, for many points at once).
+std::vector<bool> near_observed_C(const ObjectModel& model, const std::vector<Eigen::Vector3f>& p_C, float radius_m);
 
 /// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);
