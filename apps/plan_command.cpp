@@ -302,7 +302,8 @@ void save_scene_ply(const std::string& path, const PlanRun& run) {
   save_ply(path, all);
 }
 
-/// overlay.png: the hand at the best pregrasp drawn over the image through the intrinsics.
+/// overlay.png: the hand at the best pregrasp drawn over the image through the intrinsics, as
+/// shaded link silhouettes (z-buffered among themselves; each link a shade of orange).
 void save_overlay(const std::string& path, const PlanRun& run) {
   const LoadedInput& input = run.perceived.input;
   const HandModel& hand = run.problem.hand();
@@ -310,10 +311,9 @@ void save_overlay(const std::string& path, const PlanRun& run) {
   RgbImage img = draw_label_overlay(input, run.perceived.scene.labels, run.perceived.target);
   HandState st = make_state(hand);
   forward_kinematics(hand, run.model.X_CO.cast<double>() * best.X_OB, best.dofs, st);
-  std::vector<Eigen::Vector3f> pts;
-  for (std::size_t l = 0; l < hand.links.size(); ++l)
-    for (const auto& s : hand.links[l].samples_L) pts.push_back((st.X_OL[l] * s.cast<double>()).cast<float>());
-  draw_points(img, *input.intrinsics, pts, {250, 160, 40}, 2);
+  std::vector<ViewMesh> links;
+  for (const auto& m : hand_page_meshes(hand, st, "", {250, 160, 40})) links.push_back({m.mesh_C, m.color});
+  draw_meshes(img, links, Eigen::Isometry3f::Identity(), *input.intrinsics);
   save_rgb_png(path, img);
 }
 

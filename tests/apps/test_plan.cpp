@@ -104,12 +104,16 @@ TEST(Plan, OverlayLandsTheHandOnTheObject) {
   // And the overlay actually shows it: orange pixels in that box.
   const RgbImage ov = load_rgb_image(out + "/overlay.png");
   int orange = 0;
+  std::set<int> shades;  // the hand's faces, shaded by their facing: many shades, not one dot colour
   for (int v = std::max(0, v0 - margin); v < std::min(ov.height, v1 + margin); ++v)
     for (int u = std::max(0, u0 - margin); u < std::min(ov.width, u1 + margin); ++u) {
       const auto& px = ov.pixels[static_cast<std::size_t>(v) * ov.width + u];
       orange += px[0] > 150 && px[1] > 90 && px[1] < 200 && px[2] < 80;
+      if (px[0] > px[1] && px[1] > px[2] && px[0] - px[2] > 60 && px[2] < 80)
+        shades.insert(px[0] << 16 | px[1] << 8 | px[2]);
     }
   EXPECT_GT(orange, 100);
+  EXPECT_GE(shades.size(), 8u) << "the hand is drawn as shaded link silhouettes";
 }
 
 TEST(Plan, EveryHandAndPlannerAndAConfigFile) {
