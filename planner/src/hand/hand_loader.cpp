@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -42,6 +43,17 @@ Eigen::Vector3d vec3(const YAML::Node& n, const std::string& file, const std::st
 /// A hand's link is smaller than a metre: a larger shape is a unit error (millimetres for
 /// metres), and its collision samples would grow with its area without bound.
 constexpr double kMaxShapeM = 1.0;
+
+/// A hand's frames and points lie within 2 m of the frame they are given in: anything
+/// farther is a unit error, and the samples' bins (24 mm cubes, int keys) would overflow.
+constexpr double kMaxOffsetM = 2.0;
+
+void check_offset(const Eigen::Vector3d& t, const std::string& file, const std::string& what) {
+  if (t.allFinite() && t.norm() <= kMaxOffsetM) return;
+  char norm[32];
+  std::snprintf(norm, sizeof norm, "%.3g", t.norm());
+  fail(file, what + " lies " + norm + " m from its frame (expected at most 2 m: metres, not millimetres?)");
+}
 
 void check_shape_size(const CollisionShape& s, const std::string& link, const std::string& file) {
   Eigen::Vector3d extent = s.size;
@@ -157,6 +169,7 @@ std::shared_ptr<const TriangleMesh> load_link_mesh(const std::string& urdf_file,
   for (auto& v : m.vertices) {
     v = v.cwiseProduct(scale.cast<float>());
     if (!v.allFinite()) fail(urdf_file, "link '" + link + "': collision mesh " + path.string() + ": non-finite vertex");
+    check_offset(v.cast<double>(), urdf_file, "link '" + link + "': a vertex of collision mesh " + path.string());
   }
   if (m.signed_volume() < 0)  // outward faces: the sense that gives a positive volume
     for (auto& t : m.triangles) std::swap(t[1], t[2]);
@@ -209,6 +222,7 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
       if (!c || !c->geometry) continue;
       CollisionShape s;
       s.X_LS = to_iso(c->origin);
+      check_offset(s.X_LS.translation(), urdf_file, "link '" + ul->name + "': a collision shape's origin");
       switch (c->geometry->type) {
         case urdf::Geometry::BOX: {
           auto b = std::static_pointer_cast<urdf::Box>(c->geometry);
@@ -258,6 +272,7 @@ void read_urdf(HandModel& hand, const std::string& urdf_file, const std::string&
     j.parent_link = index.at(uj->parent_link_name);
     j.child_link = static_cast<int>(k);
     j.X_PJ = to_iso(uj->parent_to_joint_origin_transform);
+    check_offset(j.X_PJ.translation(), urdf_file, "joint '" + j.name + "': its origin");
     Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
     switch (uj->type) {
       case urdf::Joint::REVOLUTE:
@@ -435,6 +450,7 @@ HandModel load_hand(const std::string& path) {
     }
 
     const Eigen::Vector3d pa = vec3(y["approach"]["position"], path, "approach.position");
+    check_offset(pa, path, "approach.position");
     const Eigen::Vector3d za_raw = vec3(y["approach"]["direction"], path, "approach.direction");
     if (!(za_raw.norm() > 1e-9)) fail(path, "approach.direction must be a non-zero vector");
     const Eigen::Vector3d za = za_raw.normalized();
@@ -453,6 +469,7 @@ HandModel load_hand(const std::string& path) {
       vc.link = hand.link_index(ln);
       if (vc.link < 0) fail(path, "contact on link '" + ln + "', which " + hand.urdf_path + " does not have");
       vc.p_L = vec3(c["position"], path, "contact position");
+      check_offset(vc.p_L, path, "a contact position");
       vc.n_L = vec3(c["normal"], path, "contact normal");
       if (vc.n_L.norm() < 1e-9) fail(path, "contact on '" + ln + "' has a zero normal");
       vc.n_L.normalize();
