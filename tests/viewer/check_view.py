@@ -143,7 +143,8 @@ class Browser:
 
         args = [chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
                 "--remote-debugging-pipe", "--no-first-run", "--no-default-browser-check", "--hide-scrollbars",
-                "--mute-audio", "--user-data-dir=" + self.profile, "--window-size=%d,%d" % (width, height)]
+                "--mute-audio", "--disable-dev-shm-usage", "--user-data-dir=" + self.profile,
+                "--window-size=%d,%d" % (width, height)]
         self.proc = subprocess.Popen(args, preexec_fn=child, close_fds=False, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL)
         for fd in hi:
