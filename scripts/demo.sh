@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build/bin/graspga segment data/samples/glass/depth.png --out out/glass/segment
 build/bin/graspga plan data/samples/glass/depth.png --out out/glass
-echo "demo: results in out/glass (grasps.json, scene.ply, overlay.png, convergence.png; segment/ for the segmentation)"
+echo "demo: results in out/glass: open out/glass/view.html in a browser (3-D, offline); grasps.json, overlay.png,"
+echo "      scene.ply, convergence.png; out/glass/segment/ for the segmentation (its own view.html)"
