@@ -1,11 +1,12 @@
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "graspga/perception/camera.hpp"
@@ -46,54 +47,229 @@ CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const s
   return K;
 }
 
-CameraIntrinsics load_opencv(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw Error(ErrorKind::kBadInput, path + ": malformed OpenCV calibration file: " + e.what());
+// --- OpenCV calibration files, read by the project -------------------------------------
+// OpenCV's own FileStorage parser crashed on malformed files (a NUL byte; a file holding only
+// "<?xml version=", both found by fuzzing) and allocated what a matrix header declared. The
+// two formats OpenCV writes are read here instead: YAML through yaml-cpp, XML by a small
+// strict parser of the subset FileStorage writes (elements, attributes, text, comments).
+
+/// What a calibration file gives: the camera matrix's rows, cols and values, and the size.
+struct OpenCvCalibration {
+  std::vector<double> k;
+  int width = 0, height = 0;
+};
+
+[[noreturn]] void bad(const std::string& path, const std::string& what) {
+  throw Error(ErrorKind::kBadInput, path + ": " + what);
+}
+
+/// Whitespace- or comma-separated numbers (an XML element's text, an imageSize).
+std::vector<double> numbers(const std::string& text, const std::string& path, const std::string& what) {
+  std::vector<double> out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ',')) ++i;
+    if (i == text.size()) break;
+    std::size_t j = i;
+    while (j < text.size() && !std::isspace(static_cast<unsigned char>(text[j])) && text[j] != ',') ++j;
+    const std::string tok = text.substr(i, j - i);
+    char* end = nullptr;
+    const double v = std::strtod(tok.c_str(), &end);
+    if (end != tok.c_str() + tok.size()) bad(path, what + ": '" + tok.substr(0, 40) + "' is not a number");
+    out.push_back(v);
+    if (out.size() > 64) bad(path, what + ": more than 64 values");
+    i = j;
   }
-  if (!fs.isOpened()) throw Error(ErrorKind::kBadInput, path + ": cannot parse OpenCV calibration file");
-  cv::Mat K;
-  try {  // OpenCV asserts (throws) when a matrix's data has fewer values than rows x cols
+  return out;
+}
+
+int integer(const std::string& text, const std::string& path, const std::string& what) {
+  const std::vector<double> v = numbers(text, path, what);
+  if (v.size() != 1 || !(std::abs(v[0]) <= 1e9) || v[0] != std::floor(v[0]))
+    bad(path, what + ": expected an integer, found '" + text.substr(0, 40) + "'");
+  return static_cast<int>(v[0]);
+}
+
+/// The camera matrix entry of either format, checked: 3 x 3 with 9 values.
+void check_matrix(int rows, int cols, const std::vector<double>& data, const std::string& path,
+                  const std::string& key) {
+  if (rows != 3 || cols != 3 || data.size() != 9)
+    bad(path, "'" + key + "' must be an opencv-matrix with rows: 3, cols: 3 and 9 data values (found rows " +
+                  std::to_string(rows) + ", cols " + std::to_string(cols) + ", " + std::to_string(data.size()) +
+                  " values)");
+}
+
+OpenCvCalibration read_opencv_yaml(const std::string& path, const std::string& text) {
+  // OpenCV writes the directive "%YAML:1.0", which yaml-cpp does not know: it is dropped.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.substr(text.find('\n') == std::string::npos ? text.size() : text.find('\n') + 1));
+  } catch (const YAML::Exception& e) {
+    bad(path, std::string("malformed OpenCV YAML: ") + e.what());
+  }
+  if (!root.IsMap()) bad(path, "expected a YAML mapping (an OpenCV calibration file)");
+  OpenCvCalibration c;
+  try {
     for (const char* key : {"camera_matrix", "cameraMatrix", "K"}) {
-      const cv::FileNode node = fs[key];
-      if (node.empty()) continue;
-      // OpenCV allocates rows x cols before it reads the data: a malformed size asked for
-      // 24 GB (fuzzing). Only a 3 x 3 matrix of 9 values reaches the reader.
-      const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
-      if (!node.isMap() || !rows.isInt() || !cols.isInt() || static_cast<int>(rows) != 3 ||
-          static_cast<int>(cols) != 3 || !data.isSeq() || data.size() != 9)
-        throw Error(ErrorKind::kBadInput,
-                    path + ": '" + key + "' must be an opencv-matrix with rows: 3, cols: 3 and 9 data values");
-      node >> K;
-      if (!K.empty()) break;
+      const YAML::Node m = root[key];
+      if (!m) continue;
+      if (!m.IsMap() || !m["rows"] || !m["cols"] || !m["data"] || !m["data"].IsSequence())
+        bad(path, std::string("'") + key + "' must be an opencv-matrix with rows, cols and data");
+      c.k = m["data"].as<std::vector<double>>();
+      check_matrix(m["rows"].as<int>(), m["cols"].as<int>(), c.k, path, key);
+      break;
     }
-  } catch (const cv::Exception&) {
-    throw Error(ErrorKind::kBadInput, path +
-                                          ": the camera matrix is malformed (its 'data' must hold rows x cols = 9 "
-                                          "numbers)");
+    if (c.k.empty()) bad(path, "expected a 3x3 'camera_matrix' (or 'cameraMatrix') entry");
+    if (root["image_width"]) c.width = root["image_width"].as<int>();
+    if (root["image_height"]) c.height = root["image_height"].as<int>();
+    if (c.width == 0 && root["imageSize"]) {
+      const auto size = root["imageSize"].as<std::vector<int>>();
+      if (size.size() != 2) bad(path, "imageSize: expected [width, height]");
+      c.width = size[0];
+      c.height = size[1];
+    }
+  } catch (const YAML::Exception& e) {
+    bad(path, std::string("malformed OpenCV calibration entry: ") + e.what());
   }
-  if (K.empty() || K.total() != 9)
-    throw Error(ErrorKind::kBadInput, path + ": expected a 3x3 'camera_matrix' (or 'cameraMatrix') entry");
-  K.convertTo(K, CV_64F);
-  std::vector<double> k(K.begin<double>(), K.end<double>());
-  int w = 0, h = 0;
-  try {
-    if (!fs["image_width"].empty()) fs["image_width"] >> w;
-    if (!fs["image_height"].empty()) fs["image_height"] >> h;
-    if (w == 0 && !fs["imageSize"].empty()) {
-      std::vector<int> size;
-      fs["imageSize"] >> size;
-      if (size.size() == 2) {
-        w = size[0];
-        h = size[1];
+  return c;
+}
+
+/// The XML subset OpenCV's FileStorage writes: one root element; elements with attributes,
+/// text and child elements; comments; the <?xml ...?> declaration.
+struct XmlElement {
+  std::string name, text;
+  std::vector<XmlElement> children;
+  const XmlElement* child(const std::string& n) const {
+    for (const auto& c : children)
+      if (c.name == n) return &c;
+    return nullptr;
+  }
+};
+
+class XmlReader {
+ public:
+  XmlReader(const std::string& text, const std::string& path) : s_(text), path_(path) {}
+
+  XmlElement document() {
+    skip_misc();
+    if (s_.compare(i_, 5, "<?xml") == 0) {
+      const auto end = s_.find("?>", i_);
+      if (end == std::string::npos) fail("the <?xml declaration is not closed by ?>");
+      i_ = end + 2;
+    }
+    skip_misc();
+    XmlElement root = element(0);
+    skip_misc();
+    if (i_ != s_.size()) fail("text after the root element");
+    return root;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    bad(path_, "malformed OpenCV XML at byte " + std::to_string(i_) + ": " + what);
+  }
+  bool at_end() const { return i_ >= s_.size(); }
+  void skip_space() {
+    while (!at_end() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  void skip_misc() {  // whitespace and comments
+    for (;;) {
+      skip_space();
+      if (s_.compare(i_, 4, "<!--") != 0) return;
+      const auto end = s_.find("-->", i_ + 4);
+      if (end == std::string::npos) fail("a comment is not closed by -->");
+      i_ = end + 3;
+    }
+  }
+  std::string name() {
+    const std::size_t from = i_;
+    while (!at_end() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' || s_[i_] == '-' ||
+                         s_[i_] == '.' || s_[i_] == ':'))
+      ++i_;
+    if (i_ == from) fail("expected a name");
+    return s_.substr(from, i_ - from);
+  }
+  XmlElement element(int depth) {
+    if (depth > 32) fail("elements nested deeper than 32");
+    if (at_end() || s_[i_] != '<') fail("expected an element");
+    ++i_;
+    XmlElement e;
+    e.name = name();
+    for (;;) {  // attributes
+      skip_space();
+      if (at_end()) fail("the tag <" + e.name + " is not closed");
+      if (s_[i_] == '/' || s_[i_] == '>') break;
+      name();
+      skip_space();
+      if (at_end() || s_[i_] != '=') fail("expected = after an attribute name");
+      ++i_;
+      skip_space();
+      if (at_end() || (s_[i_] != '"' && s_[i_] != '\'')) fail("expected a quoted attribute value");
+      const auto end = s_.find(s_[i_], i_ + 1);
+      if (end == std::string::npos) fail("an attribute value is not closed");
+      i_ = end + 1;
+    }
+    if (s_[i_] == '/') {
+      if (s_.compare(i_, 2, "/>") != 0) fail("expected />");
+      i_ += 2;
+      return e;
+    }
+    ++i_;  // '>'
+    for (;;) {
+      if (at_end()) fail("<" + e.name + "> is not closed");
+      if (s_.compare(i_, 4, "<!--") == 0) {
+        skip_misc();
+      } else if (s_.compare(i_, 2, "</") == 0) {
+        i_ += 2;
+        if (name() != e.name) fail("</...> does not match <" + e.name + ">");
+        skip_space();
+        if (at_end() || s_[i_] != '>') fail("expected > closing </" + e.name);
+        ++i_;
+        return e;
+      } else if (s_[i_] == '<') {
+        if (e.children.size() > 1000) fail("more than 1000 elements in <" + e.name + ">");
+        e.children.push_back(element(depth + 1));
+      } else {
+        e.text += s_[i_++];
       }
     }
-  } catch (const cv::Exception&) {
-    throw Error(ErrorKind::kBadInput, path + ": image_width, image_height or imageSize is not an integer");
   }
-  return from_matrix(k, w, h, path);
+
+  const std::string& s_;
+  const std::string& path_;
+  std::size_t i_ = 0;
+};
+
+OpenCvCalibration read_opencv_xml(const std::string& path, const std::string& text) {
+  const XmlElement root = XmlReader(text, path).document();
+  if (root.name != "opencv_storage") bad(path, "expected the root element <opencv_storage>, found <" + root.name + ">");
+  OpenCvCalibration c;
+  for (const char* key : {"camera_matrix", "cameraMatrix", "K"}) {
+    const XmlElement* m = root.child(key);
+    if (!m) continue;
+    const XmlElement *rows = m->child("rows"), *cols = m->child("cols"), *data = m->child("data");
+    if (!rows || !cols || !data)
+      bad(path, std::string("'") + key + "' must be an opencv-matrix with rows, cols and data");
+    c.k = numbers(data->text, path, std::string(key) + " data");
+    check_matrix(integer(rows->text, path, "rows"), integer(cols->text, path, "cols"), c.k, path, key);
+    break;
+  }
+  if (c.k.empty()) bad(path, "expected a 3x3 'camera_matrix' (or 'cameraMatrix') entry");
+  if (const XmlElement* w = root.child("image_width")) c.width = integer(w->text, path, "image_width");
+  if (const XmlElement* h = root.child("image_height")) c.height = integer(h->text, path, "image_height");
+  if (c.width == 0)
+    if (const XmlElement* size = root.child("imageSize")) {
+      const std::vector<double> v = numbers(size->text, path, "imageSize");
+      if (v.size() != 2) bad(path, "imageSize: expected 'width height'");
+      c.width = integer(std::to_string(v[0]), path, "imageSize");
+      c.height = integer(std::to_string(v[1]), path, "imageSize");
+    }
+  return c;
+}
+
+CameraIntrinsics load_opencv(const std::string& path, const std::string& text) {
+  const OpenCvCalibration c = text.rfind("<?xml", 0) == 0 ? read_opencv_xml(path, text) : read_opencv_yaml(path, text);
+  return from_matrix(c.k, c.width, c.height, path);
 }
 
 CameraIntrinsics load_ros(const std::string& path) {
@@ -134,8 +310,7 @@ CameraIntrinsics load_ros(const std::string& path) {
 
 CameraIntrinsics load_intrinsics(const std::string& path) {
   check_readable_file(path, "intrinsics file");
-  // A calibration file is a small text file. OpenCV's parser crashes on some binary content
-  // (a NUL inside an XML file, found by fuzzing): anything else is refused first.
+  // A calibration file is a small text file: anything else is refused first.
   constexpr std::uintmax_t kMaxBytes = 1 << 20;
   if (std::filesystem::file_size(path) > kMaxBytes)
     throw Error(ErrorKind::kBadInput, path + ": an intrinsics file of " +
@@ -151,11 +326,11 @@ CameraIntrinsics load_intrinsics(const std::string& path) {
   }
   const std::string first = text.substr(0, text.find('\n'));
   try {
-    if (first.rfind("%YAML:", 0) == 0 || first.rfind("<?xml", 0) == 0) return load_opencv(path);
+    if (first.rfind("%YAML:", 0) == 0 || first.rfind("<?xml", 0) == 0) return load_opencv(path, text);
     return load_ros(path);
   } catch (const Error&) {
     throw;
-  } catch (const std::exception& e) {  // OpenCV's parser throws std::length_error on some bytes (fuzzing)
+  } catch (const std::exception& e) {  // a parser's own exception (yaml-cpp's, a conversion)
     throw Error(ErrorKind::kBadInput, path + ": malformed intrinsics file (" + e.what() + ")");
   }
 }

@@ -34,6 +34,24 @@ TEST(Camera, ReadsOpenCvCalibration) {
   EXPECT_DOUBLE_EQ(K.fx, 262.5);
   EXPECT_DOUBLE_EQ(K.cy, 119.5);
   EXPECT_EQ(K.height, 240);
+  // The XML FileStorage writes, read by the project's own parser (OpenCV's crashed on
+  // "<?xml version=" alone: fuzzing).
+  std::ofstream(dir + "/cv.xml") << "<?xml version=\"1.0\"?>\n<opencv_storage>\n<!-- a comment -->\n"
+                                    "<imageSize>320 240</imageSize>\n<cameraMatrix type_id=\"opencv-matrix\">\n"
+                                    "  <rows>3</rows><cols>3</cols><dt>d</dt>\n"
+                                    "  <data>\n    262.5 0. 159.5 0. 263. 119.5 0. 0. 1.</data></cameraMatrix>\n"
+                                    "</opencv_storage>\n";
+  const CameraIntrinsics X = load_intrinsics(dir + "/cv.xml");
+  EXPECT_DOUBLE_EQ(X.fy, 263.0);
+  EXPECT_DOUBLE_EQ(X.cx, 159.5);
+  EXPECT_EQ(X.width, 320);
+  EXPECT_EQ(X.height, 240);
+  for (const std::string bad : {"<?xml version=", "<?xml version=\"1.0\"?><opencv_storage><cameraMatrix>",
+                                "<?xml version=\"1.0\"?><opencv_storage></other>",
+                                "<?xml version=\"1.0\"?><a><camera_matrix><rows>3</rows></camera_matrix></a>"}) {
+    std::ofstream(dir + "/bad.xml") << bad;
+    EXPECT_THROW(load_intrinsics(dir + "/bad.xml"), Error) << bad;
+  }
 }
 
 TEST(Camera, MalformedIntrinsicsNameTheProblem) {
