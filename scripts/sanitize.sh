@@ -4,7 +4,9 @@
 #  1. build-san/: clang, AddressSanitizer + UndefinedBehaviorSanitizer (every UB report is
 #     an error), with libFuzzer's coverage instrumentation; the whole test suite runs there
 #     (the bad-input corpus and the fuzz replays of the seeds and kept crashes included),
-#     then each libFuzzer harness for FUZZ_SECONDS (default 20).
+#     then each libFuzzer harness for FUZZ_RUNS inputs (default 10000) from a fixed seed:
+#     reproducible, so that a commit passes or fails alike on every run (exploring further is
+#     scripts/fuzz.sh SECONDS, by hand).
 #  2. build-tsan/: gcc, ThreadSanitizer, only the planner's tests (the only threaded code:
 #     the evaluation pool), filtered to the tests that plan with several threads.
 # Debian's PCL needs -DEIGEN_MALLOC_ALREADY_ALIGNED=1 under ASan: else Eigen's aligned
@@ -15,7 +17,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=$(nproc 2>/dev/null || echo 2)
 WHICH=${1:-all}
-FUZZ_SECONDS=${FUZZ_SECONDS:-20}
+FUZZ_RUNS=${FUZZ_RUNS:-10000}
 t0=$(date +%s)
 # clang and its sanitizer and libFuzzer runtimes (Debian 12: clang 14).
 bash scripts/apt-install.sh clang libclang-rt-14-dev
@@ -47,8 +49,8 @@ if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
   # ASan in every plan and segment test.
   ctest --test-dir build-san --output-on-failure -j"$JOBS" --timeout 900 -E "$HEAVY" -LE browser
   stamp "ASan+UBSan test suite passed"
-  bash scripts/fuzz.sh "$FUZZ_SECONDS"
-  stamp "fuzzing ${FUZZ_SECONDS} s per harness found nothing"
+  FUZZ_RUNS=$FUZZ_RUNS bash scripts/fuzz.sh
+  stamp "fuzzing ${FUZZ_RUNS} inputs per harness (seed 1) found nothing"
 fi
 
 if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
