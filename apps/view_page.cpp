@@ -87,15 +87,7 @@ PageLines frustum_lines(const CameraIntrinsics& K, float depth_m) {
 
 PageMesh model_page_mesh(const ObjectModel& model, const std::string& layer, const Rgb8& observed,
                          const Rgb8& inferred) {
-  PageMesh m{layer, model.mesh_C, observed, 1.f, false};
-  if (model.observed_count() < model.points_C.size()) {
-    const std::vector<bool> seen = near_observed_C(model, m.mesh_C.vertices, 0.01f);
-    m.mesh_C.vertex_colors.clear();
-    for (std::size_t v = 0; v < seen.size(); ++v) m.mesh_C.vertex_colors.push_back(seen[v] ? observed : inferred);
-  } else {
-    m.mesh_C.vertex_colors.clear();
-  }
-  return m;
+  return {layer, mesh_by_origin_C(model, observed, inferred), observed, 1.f, false};
 }
 
 ScenePage scene_page(const Perceived& perceived, const ObjectModel& focus, bool by_label) {

@@ -21,8 +21,8 @@ PageView page_view(const Perceived& perceived, const ObjectModel& model);
 /// What every page shows: the scene's points (in the segmentation's colours when
 /// `by_label`, else their own), the table, the camera frustum.
 ScenePage scene_page(const Perceived& perceived, const ObjectModel& focus, bool by_label);
-/// An object model's mesh, observed surface in `observed` and inferred surface (vertices
-/// more than 1 cm from every observed point: the completion's guess) in `inferred`.
+/// An object model's mesh, observed surface in `observed` and inferred surface (the
+/// completion's guess: mesh_by_origin_C) in `inferred`.
 PageMesh model_page_mesh(const ObjectModel& model, const std::string& layer, const Rgb8& observed,
                          const Rgb8& inferred);
 /// `segment`'s page: the above, every object's model, and the list of objects with their boxes.

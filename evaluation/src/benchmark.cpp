@@ -71,11 +71,8 @@ void save_scene_page(const std::string& path, const std::string& title, const Ha
   ScenePage page;
   page.title = title;
   PageMesh planned{"object model (planned on)", model_O, {175, 175, 175}, 0.55f, false};
-  if (model) {  // vertices more than 1 cm from every observed point: inferred
-    std::vector<Eigen::Vector3f> vertices_C = model->mesh_C.vertices;
-    const std::vector<bool> seen = near_observed_C(*model, vertices_C, 0.01f);
-    for (bool b : seen) planned.mesh_C.vertex_colors.push_back(b ? Rgb8{175, 175, 175} : Rgb8{240, 170, 90});
-  }
+  if (model)  // observed surface grey, inferred orange
+    planned.mesh_C.vertex_colors = mesh_by_origin_C(*model, {175, 175, 175}, {240, 170, 90}).vertex_colors;
   page.meshes.push_back(std::move(planned));
   page.meshes.push_back({"ground truth", truth_O, {120, 170, 230}, 1.f, false});
   // The true table: a 40 cm square about the object's foot, on the plane n . p + d = 0.
@@ -90,13 +87,13 @@ void save_scene_page(const std::string& path, const std::string& title, const Ha
   page.view.orbit_target_C = Eigen::Vector3f(0, 0, 0.5f * top);
   page.view.K = scenegen::centred_intrinsics(640, 480, 525);
   page.view.X_CV = view_camera(page.view.orbit_target_C, Eigen::Vector3f::UnitZ(), false, 0.7f);
-  page.facts = {{"frame", "the model's object frame O (metres)"},
-                {"verdict on the truth", v.success() ? "holds" : "fails"},
-                {"start collision-free on the truth",
-                 v.pregrasp_collision_free ? "yes" : "no (" + v.pregrasp_collision + ")"},
-                {"force closure on the truth", v.force_closure ? "yes" : "no"},
-                {"epsilon on the truth", std::to_string(v.epsilon)},
-                {"contacts on the truth", std::to_string(v.contacts)}};
+  page.facts = {
+      {"frame", "the model's object frame O (metres)"},
+      {"verdict on the truth", v.success() ? "holds" : "fails"},
+      {"start collision-free on the truth", v.pregrasp_collision_free ? "yes" : "no (" + v.pregrasp_collision + ")"},
+      {"force closure on the truth", v.force_closure ? "yes" : "no"},
+      {"epsilon on the truth", std::to_string(v.epsilon)},
+      {"contacts on the truth", std::to_string(v.contacts)}};
   page.items_heading = "the grasp";
   HandState st = make_state(hand);
   PageItem on_model{"as planned on the model: " + std::string(p.holds() ? "holds" : "does not hold"),

@@ -83,11 +83,16 @@ std::vector<double> numbers(const std::string& text, const std::string& path, co
   return out;
 }
 
+int to_int(double v, const std::string& path, const std::string& what) {
+  if (!(std::abs(v) <= 1e9) || v != std::floor(v))
+    bad(path, what + ": expected an integer, found " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
 int integer(const std::string& text, const std::string& path, const std::string& what) {
   const std::vector<double> v = numbers(text, path, what);
-  if (v.size() != 1 || !(std::abs(v[0]) <= 1e9) || v[0] != std::floor(v[0]))
-    bad(path, what + ": expected an integer, found '" + text.substr(0, 40) + "'");
-  return static_cast<int>(v[0]);
+  if (v.size() != 1) bad(path, what + ": expected one integer, found '" + text.substr(0, 40) + "'");
+  return to_int(v[0], path, what);
 }
 
 /// The camera matrix entry of either format, checked: 3 x 3 with 9 values.
@@ -261,8 +266,8 @@ OpenCvCalibration read_opencv_xml(const std::string& path, const std::string& te
     if (const XmlElement* size = root.child("imageSize")) {
       const std::vector<double> v = numbers(size->text, path, "imageSize");
       if (v.size() != 2) bad(path, "imageSize: expected 'width height'");
-      c.width = integer(std::to_string(v[0]), path, "imageSize");
-      c.height = integer(std::to_string(v[1]), path, "imageSize");
+      c.width = to_int(v[0], path, "imageSize");
+      c.height = to_int(v[1], path, "imageSize");
     }
   return c;
 }

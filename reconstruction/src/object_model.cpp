@@ -648,31 +648,6 @@ std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::
   return out;
 }
 
-std::vector<bool> near_observed_C(const ObjectModel& model, const std::vector<Eigen::Vector3f>& p_C, float radius_m) {
-  auto key = [radius_m](const Eigen::Vector3f& p, int dx, int dy, int dz) {
-    const auto c = [radius_m](float x, int d) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / radius_m)) + d + (1 << 20));
-    };
-    return (c(p.x(), dx) << 42) ^ (c(p.y(), dy) << 21) ^ c(p.z(), dz);
-  };
-  std::unordered_multimap<std::uint64_t, std::size_t> grid;
-  for (std::size_t i = 0; i < model.points_C.size(); ++i)
-    if (model.observed[i]) grid.emplace(key(model.points_C[i], 0, 0, 0), i);
-  std::vector<bool> out(p_C.size(), false);
-  for (std::size_t v = 0; v < p_C.size(); ++v)
-    for (int dx = -1; dx <= 1 && !out[v]; ++dx)
-      for (int dy = -1; dy <= 1 && !out[v]; ++dy)
-        for (int dz = -1; dz <= 1 && !out[v]; ++dz) {
-          const auto range = grid.equal_range(key(p_C[v], dx, dy, dz));
-          for (auto it = range.first; it != range.second; ++it)
-            if ((model.points_C[it->second] - p_C[v]).norm() <= radius_m) {
-              out[v] = true;
-              break;
-            }
-        }
-  return out;
-}
-
 MeshMethod parse_mesh_method(const std::string& s) {
   if (s == "hull") return MeshMethod::kConvexHull;
   if (s == "poisson") return MeshMethod::kPoisson;
@@ -703,9 +678,10 @@ const char* to_string(MeshMethod m) {
 
 const char* to_string(CompletionMethod m) { return m == CompletionMethod::kMirror ? "mirror" : "none"; }
 
-void save_object_ply(const std::string& path, const ObjectModel& model) {
+TriangleMesh mesh_by_origin_C(const ObjectModel& model, const Rgb8& observed, const Rgb8& inferred) {
   TriangleMesh m = model.mesh_C;
-  // Colour each vertex by the nearest model point's origin (observed grey, inferred orange).
+  // Each vertex by the origin of the model points in its 1 cm cell: inferred only when the
+  // cell holds inferred points and no observed one.
   const float h = 0.01f;
   std::unordered_map<Eigen::Vector3i, std::uint8_t, CellHash, CellEq> origin;
   for (std::size_t i = 0; i < model.points_C.size(); ++i) {
@@ -717,9 +693,13 @@ void save_object_ply(const std::string& path, const ObjectModel& model) {
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
     auto it = origin.find(cell_of(m.vertices[i], h));
     const bool seen = it == origin.end() || it->second;
-    m.vertex_colors[i] = seen ? Rgb8{190, 190, 190} : Rgb8{240, 150, 40};
+    m.vertex_colors[i] = seen ? observed : inferred;
   }
-  save_ply(path, m);
+  return m;
+}
+
+void save_object_ply(const std::string& path, const ObjectModel& model) {
+  save_ply(path, mesh_by_origin_C(model, {190, 190, 190}, {240, 150, 40}));
 }
 
 }  // namespace graspga

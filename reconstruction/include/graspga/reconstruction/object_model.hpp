@@ -126,9 +126,6 @@ ObjectModel build_target_model(const Perceived& perceived, int id, const Reconst
 /// model point, metres (infinity when nothing was observed). A contact farther than about
 /// the point spacing from every observed point lies on inferred surface.
 std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
-/// For each point given in C (a mesh's vertices): whether an observed model point lies
-/// within `radius_m` (a hash grid of cells of that size, for many points at once).
-std::vector<bool> near_observed_C(const ObjectModel& model, const std::vector<Eigen::Vector3f>& p_C, float radius_m);
 
 /// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);
@@ -136,6 +133,9 @@ CompletionMethod parse_completion_method(const std::string& s);
 const char* to_string(MeshMethod m);
 const char* to_string(CompletionMethod m);
 
+/// The model's mesh (C) with each vertex coloured by the origin of the model points in its
+/// 1 cm cell: `inferred` where the cell holds inferred points and no observed one.
+TriangleMesh mesh_by_origin_C(const ObjectModel& model, const Rgb8& observed, const Rgb8& inferred);
 /// Writes the model: PLY mesh coloured by vertex origin (observed grey, inferred orange).
 void save_object_ply(const std::string& path, const ObjectModel& model);
 
