@@ -437,14 +437,51 @@ void print_summary(const PlanRun& run, const std::vector<std::string>& warnings,
 
 }  // namespace
 
-int run_plan(PlanOptions& o) {
+void resolve_plan_options(PlanOptions& o) {
   if (!o.config.empty()) apply_config_file(*o.command, o.config);
   if (o.paper) apply_preset(*o.command, PlannerParams::paper());
+  o.params.validate();
+}
+
+nlohmann::json PlanProducts::timings(double write_ms, double total_ms) const {
+  return {{"load", perceived.load_ms},        {"segmentation", perceived.segment_ms},
+          {"reconstruction", reconstruction_ms}, {"problem_setup", problem_setup_ms},
+          {"search", result.search_ms},       {"verify_close_score", result.finish_ms},
+          {"write", write_ms},                {"total", total_ms}};
+}
+
+std::unique_ptr<PlanProducts> plan_perceived(const PerceptionOptions& po, const PlannerParams& params, HandModel hand,
+                                             Perceived perceived, const ProgressCallback& progress) {
+  if (perceived.target < 0) throw std::invalid_argument("plan_perceived: no target object");
+  auto p = std::make_unique<PlanProducts>();
+  p->perception = po;
+  p->params = params;
+  p->perceived = std::move(perceived);
+  const auto t2 = Clock::now();
+  p->model = std::make_unique<ObjectModel>(build_target_model(p->perceived, p->perceived.target, po.recon));
+  const auto t3 = Clock::now();
+  p->problem = std::make_unique<GraspProblem>(std::move(hand), *p->model, params.problem);
+  const auto t4 = Clock::now();
+  p->reconstruction_ms = ms(t2, t3);
+  p->problem_setup_ms = ms(t3, t4);
+  p->result = plan(*p->problem, params, progress);
+  const PlanRun run{p->perception, p->params, p->perceived, *p->model, *p->problem, p->result};
+  p->grasps = grasps_json(run);
+  return p;
+}
+
+Error no_pregrasp_error(const PlanResult& result) {
+  std::string msg = "no collision-free pregrasp found (" + std::to_string(result.search.evaluations) + " evaluations)";
+  for (const auto& r : result.diagnosis) msg += "; " + r;
+  return Error(ErrorKind::kNoPregrasp, msg);
+}
+
+int run_plan(PlanOptions& o) {
+  resolve_plan_options(o);
   if (o.print_config) {
     std::cout << describe_options(*o.command);
     return 0;
   }
-  o.params.validate();
   PerceptionOptions po = o.perception;
   po.finalize();
   const std::string hand_path = find_hand(o.hand);
@@ -454,7 +491,7 @@ int run_plan(PlanOptions& o) {
   names.insert(names.end(), segmentation_outputs().begin(), segmentation_outputs().end());
   OutputFolder out(o.out, names, input_files(po.input, {o.config, hand_path, hand.urdf_path}));
   const auto t0 = Clock::now();
-  const Perceived perceived = perceive(po.input, po.seg, po.selector());
+  Perceived perceived = perceive(po.input, po.seg, po.selector());
   print_perception(perceived, o.quiet);
   if (perceived.target < 0) {  // nothing to plan on: the segmentation is what the user needs to see
     std::vector<ObjectModel> models;
@@ -463,46 +500,38 @@ int run_plan(PlanOptions& o) {
     write_segmentation(out, perceived, models, sj);
     throw Error(ErrorKind::kUsage, perceived.target_error + " (the segmentation was written to " + o.out + ")");
   }
-  const auto t2 = Clock::now();
-  const ObjectModel model = build_target_model(perceived, perceived.target, po.recon);
-  const auto t3 = Clock::now();
-  const GraspProblem problem(std::move(hand), model, o.params.problem);
-  const auto t4 = Clock::now();
   const Termination budget = o.params.search.termination();
   ProgressBar bar(!o.quiet, budget.max_evaluations ? budget.max_evaluations
                                                    : budget.max_generations * (o.params.search.ga.population + 2));
-  const PlanResult result = plan(problem, o.params, [&](const HistoryRow& row) { bar.update(row); });
+  const std::unique_ptr<PlanProducts> products = plan_perceived(po, o.params, std::move(hand), std::move(perceived),
+                                                                [&](const HistoryRow& row) { bar.update(row); });
   bar.finish();
   const auto t6 = Clock::now();
 
   auto out_path = [&](const std::string& name) { return out.file(name); };
-  const PlanRun run{po, o.params, perceived, model, problem, result};
-  json j = grasps_json(run);
+  const PlanResult& result = products->result;
+  const GraspProblem& problem = *products->problem;
+  const PlanRun run{products->perception, products->params, products->perceived, *products->model, problem, result};
+  json j = products->grasps;
   write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));
   save_convergence_plot(out_path("convergence.png"), result.search, problem.hand().name);
   save_scene_ply(out_path("scene.ply"), run);
-  const bool overlay = perceived.input.cloud.organized() && perceived.input.intrinsics && !result.grasps.empty();
+  const LoadedInput& input = products->perceived.input;
+  const bool overlay = input.cloud.organized() && input.intrinsics && !result.grasps.empty();
   if (overlay)
     save_overlay(out_path("overlay.png"), run);
   else
     save_view(out_path("view.png"), run);
   save_plan_page(out_path("view.html"), run, j);
   const auto t7 = Clock::now();
-  j["timings_ms"] = {{"load", perceived.load_ms},    {"segmentation", perceived.segment_ms},
-                     {"reconstruction", ms(t2, t3)}, {"problem_setup", ms(t3, t4)},
-                     {"search", result.search_ms},   {"verify_close_score", result.finish_ms},
-                     {"write", ms(t6, t7)},          {"total", ms(t0, t7)}};
+  j["timings_ms"] = products->timings(ms(t6, t7), ms(t0, t7));
   write_file_atomically(out_path("grasps.json"), j.dump(2) + '\n');
-  if (result.status == PlanStatus::kNoPregrasp) {
-    std::string msg =
-        "no collision-free pregrasp found (" + std::to_string(result.search.evaluations) + " evaluations)";
-    for (const auto& r : result.diagnosis) msg += "; " + r;
-    throw Error(ErrorKind::kNoPregrasp, msg);
-  }
+  if (result.status == PlanStatus::kNoPregrasp) throw no_pregrasp_error(result);
   if (!o.quiet) {
+    const std::size_t perception_warnings = run.perceived.warnings.size();
     std::vector<std::string> plan_warnings;
     if (j.contains("warnings"))
-      for (std::size_t k = perceived.warnings.size(); k < j["warnings"].size(); ++k)
+      for (std::size_t k = perception_warnings; k < j["warnings"].size(); ++k)
         plan_warnings.push_back(j["warnings"][k].get<std::string>());
     print_summary(run, plan_warnings, (fs::path(o.out) / "grasps.json").string(), ms(t0, t7));
   }

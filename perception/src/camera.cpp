@@ -15,20 +15,11 @@
 #include "graspga/perception/io.hpp"
 
 namespace graspga {
-namespace {
 
-CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const std::string& path) {
-  if (k.size() != 9)
-    throw Error(ErrorKind::kBadInput, path + ": camera matrix must have 9 entries, found " + std::to_string(k.size()));
-  CameraIntrinsics K;
-  K.fx = k[0];
-  K.cx = k[2];
-  K.fy = k[4];
-  K.cy = k[5];
-  K.width = w;
-  K.height = h;
-  for (double v : k)
-    if (!std::isfinite(v)) throw Error(ErrorKind::kBadInput, path + ": camera matrix has a value that is not finite");
+void check_intrinsics(const CameraIntrinsics& K, const std::string& path) {
+  const int w = K.width, h = K.height;
+  if (!std::isfinite(K.fx) || !std::isfinite(K.fy) || !std::isfinite(K.cx) || !std::isfinite(K.cy))
+    throw Error(ErrorKind::kBadInput, path + ": camera matrix has a value that is not finite");
   constexpr int kMaxSide = 100'000;  // pixels: no depth camera comes near it
   if (w < 0 || h < 0 || w > kMaxSide || h > kMaxSide)
     throw Error(ErrorKind::kBadInput, path + ": image size " + std::to_string(w) + " x " + std::to_string(h) +
@@ -44,6 +35,23 @@ CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const s
   if (!K.valid())
     throw Error(ErrorKind::kBadInput, path + ": camera matrix has non-positive focal lengths (fx=" +
                                           std::to_string(K.fx) + ", fy=" + std::to_string(K.fy) + ")");
+}
+
+namespace {
+
+CameraIntrinsics from_matrix(const std::vector<double>& k, int w, int h, const std::string& path) {
+  if (k.size() != 9)
+    throw Error(ErrorKind::kBadInput, path + ": camera matrix must have 9 entries, found " + std::to_string(k.size()));
+  CameraIntrinsics K;
+  K.fx = k[0];
+  K.cx = k[2];
+  K.fy = k[4];
+  K.cy = k[5];
+  K.width = w;
+  K.height = h;
+  for (double v : k)
+    if (!std::isfinite(v)) throw Error(ErrorKind::kBadInput, path + ": camera matrix has a value that is not finite");
+  check_intrinsics(K, path);
   return K;
 }
 

@@ -60,10 +60,19 @@ InputSpec with_companion_files(InputSpec spec) {
 
 Perceived perceive(const InputSpec& input, const SegmentationParams& params, const TargetSelector& target) {
   using Clock = std::chrono::steady_clock;
-  Perceived p;
   const auto t0 = Clock::now();
-  p.input = load_input(input);
+  LoadedInput loaded = load_input(input);
+  const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  Perceived p = perceive_loaded(std::move(loaded), params, target);
+  p.load_ms = load_ms;
+  return p;
+}
+
+Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, const TargetSelector& target) {
+  using Clock = std::chrono::steady_clock;
+  Perceived p;
   const auto t1 = Clock::now();
+  p.input = std::move(input);
   if (p.input.kind == InputKind::kMesh) {
     p.scene = object_alone(p.input.cloud, params, false);
     p.scene.plane_report = "a mesh (" + std::to_string(p.input.mesh.triangles.size()) +
@@ -98,7 +107,6 @@ Perceived perceive(const InputSpec& input, const SegmentationParams& params, con
     p.target = -1;
     p.target_error = e.what();
   }
-  p.load_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   p.segment_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   return p;
 }

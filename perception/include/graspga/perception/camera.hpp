@@ -24,6 +24,10 @@ struct CameraIntrinsics {
 /// @throws Error(kBadInput) naming the file and the missing or malformed key.
 CameraIntrinsics load_intrinsics(const std::string& path);
 
+/// Checks intrinsics from any source: finite, focal lengths in (0, 1e7] px, principal point
+/// within 1e6 px, image size 0 (not given) to 100,000. @throws Error(kBadInput) naming `source`.
+void check_intrinsics(const CameraIntrinsics& K, const std::string& source);
+
 /// Writes a ROS camera_info YAML (what the sample generator ships next to its images).
 void save_camera_info_yaml(const std::string& path, const CameraIntrinsics& K, const std::string& camera_name);
 

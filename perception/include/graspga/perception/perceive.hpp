@@ -34,4 +34,8 @@ struct Perceived {
 /// @throws Error(kBadInput, kEmptyCloud, kNoPlane, kNoObject).
 Perceived perceive(const InputSpec& input, const SegmentationParams& params, const TargetSelector& target);
 
+/// The same for an input already in memory (arrays from Python: make_depth_input(),
+/// make_cloud_input()); `load_ms` is 0.
+Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, const TargetSelector& target);
+
 }  // namespace graspga
