@@ -9,6 +9,15 @@ target_compile_definitions(graspga_cli PRIVATE GRASPGA_SOURCE_DIR="${PROJECT_SOU
 
 add_executable(graspga main.cpp)
 target_link_libraries(graspga PRIVATE graspga_cli)
+# `graspga batch` / `manifest` run the Python package with the Python it was built for.
+if(NOT PYTHON_EXECUTABLE)
+  if(EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  else()
+    find_program(PYTHON_EXECUTABLE python3)
+  endif()
+endif()
+target_compile_definitions(graspga PRIVATE GRASPGA_PYTHON_EXECUTABLE="${PYTHON_EXECUTABLE}")
 
 add_executable(graspga-make-scenes make_scenes.cpp)
 target_link_libraries(graspga-make-scenes PRIVATE graspga_evaluation CLI11::CLI11)

@@ -4,7 +4,10 @@
 #include <sstream>
 
 #include "exit_codes.hpp"
+#include <filesystem>
+
 #include "graspga/core/error.hpp"
+#include "graspga/core/mesh.hpp"
 #include "graspga/evaluation/scenegen.hpp"
 
 int main(int argc, char** argv) {
@@ -14,12 +17,17 @@ int main(int argc, char** argv) {
       "camera_info.yaml, labels.png, cloud.pcd, object_K.obj, scene.json) into OUT/NAME/."};
   std::string out;
   std::vector<std::string> objects{"glass", "saucer", "toothpaste", "bottle"};
+  std::vector<std::string> meshes;
   int views = 1;
   std::uint64_t seed = 1;
   bool no_pcd = false, mixed = false;
   double distance = 0.8, elevation = 45.0;
   app.add_option("--out", out, "output folder (created)")->required();
   app.add_option("--objects", objects, "objects, one scene each (glass saucer toothpaste bottle)")->delimiter(',');
+  app.add_option("--mesh", meshes,
+                 "objects from mesh files (.obj/.stl/.ply, metres, standing on their z = 0 side), one scene each, "
+                 "named after the file's folder and name; replaces --objects")
+      ->check(CLI::ExistingFile);
   app.add_option("--views", views, "camera views per object (azimuth and elevation vary with the seed)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "random seed (noise, view jitter)");
@@ -29,7 +37,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-pcd", no_pcd, "do not write cloud.pcd");
   CLI11_PARSE(app, argc, argv);
   try {
-    auto one = [&](const std::vector<std::string>& names, const std::string& tag, int view) {
+    auto one = [&](const auto& names, const std::string& tag, int view) {
       const auto vp = scenegen::sample_view(seed, view, distance, elevation);
       auto spec = scenegen::make_tabletop_scene(names, vp, scenegen::scene_seed(seed, view));
       auto r = scenegen::render(spec);
@@ -39,8 +47,16 @@ int main(int argc, char** argv) {
       scenegen::write_scene(dir.str(), spec, r, !no_pcd);
       std::cout << "wrote " << dir.str() << "\n";
     };
-    for (const auto& name : objects)
-      for (int v = 0; v < views; ++v) one({name}, name, v);
+    for (const auto& path : meshes) {
+      const std::filesystem::path p(path);
+      const std::string dir = p.parent_path().filename().string();
+      const std::string tag = dir.empty() || dir == "." ? p.stem().string() : dir + "_" + p.stem().string();
+      const std::vector<std::pair<std::string, TriangleMesh>> object{{tag, load_mesh(path)}};
+      for (int v = 0; v < views; ++v) one(object, tag, v);
+    }
+    if (meshes.empty())
+      for (const auto& name : objects)
+        for (int v = 0; v < views; ++v) one(std::vector<std::string>{name}, name, v);
     if (mixed)
       for (int v = 0; v < views; ++v) one(scenegen::sample_object_names(), "mixed", v);
   } catch (const Error& e) {

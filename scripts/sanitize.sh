@@ -28,7 +28,7 @@ if [ "$WHICH" = all ] || [ "$WHICH" = asan ]; then
   cmake -S . -B build-san -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DCMAKE_CXX_FLAGS="$SAN -DEIGEN_MALLOC_ALREADY_ALIGNED=1" -DCMAKE_EXE_LINKER_FLAGS="$SAN" \
-    -DGRASPGA_FUZZ=ON -DGRASPGA_BUILD_BENCH=OFF > /dev/null
+    -DGRASPGA_FUZZ=ON -DGRASPGA_BUILD_BENCH=OFF -DGRASPGA_PYTHON=OFF > /dev/null
   cmake --build build-san -j"$JOBS"
   stamp "ASan+UBSan build done"
   # The real PCL clouds that scripts/test.sh fetched into build/ serve this tree's tests too.
@@ -56,7 +56,7 @@ fi
 if [ "$WHICH" = all ] || [ "$WHICH" = tsan ]; then
   cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DCMAKE_CXX_FLAGS="-fsanitize=thread" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" \
-    -DGRASPGA_BUILD_BENCH=OFF > /dev/null
+    -DGRASPGA_BUILD_BENCH=OFF -DGRASPGA_PYTHON=OFF > /dev/null
   # Set for the build too: gtest's test discovery runs the binary after linking it.
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
   cmake --build build-tsan -j"$JOBS" --target test_planner

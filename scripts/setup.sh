@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake git pkg-config
   libpcl-dev libopencv-dev libeigen3-dev libfcl-dev libccd-dev
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev liburdfdom-dev libqhull-dev
-  libgtest-dev libbenchmark-dev libjs-three)
+  libgtest-dev libbenchmark-dev libjs-three
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed)
 
 bash scripts/apt-install.sh "${PACKAGES[@]}"
 

@@ -34,6 +34,17 @@ struct LoadedInput {
 /// image, or sizes that disagree.
 LoadedInput load_input(const InputSpec& spec);
 
+/// An input from arrays in memory (the Python module), checked as load_input() checks files:
+/// a depth image in metres (0, negative or NaN: no reading) with its intrinsics (their size,
+/// if given, must be the image's) and an optional colour image of the same size.
+/// @throws Error(kBadInput) naming what disagrees.
+LoadedInput make_depth_input(DepthImage depth, const CameraIntrinsics& K, RgbImage rgb = {});
+
+/// A cloud in memory (camera frame, metres): organized (height > 1, NaN for no reading) or
+/// not; an organized cloud's intrinsics are estimated from its grid as for a PCD file.
+/// @throws Error(kBadInput) for sizes that disagree, Error(kEmptyCloud) for no point.
+LoadedInput make_cloud_input(Cloud cloud, RgbImage rgb = {});
+
 /// The segmentation drawn over the colour image (or a grey depth rendering when there is
 /// none): table tinted blue, each object in its own colour, the target outlined with its
 /// box and id. `labels` as in Scene (one per pixel).

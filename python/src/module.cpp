@@ -1,0 +1,483 @@
+// graspga._graspga: the C++ side of `import graspga` (python/graspga/__init__.py is the
+// user-facing layer). Thin: options are parsed by the CLI's own option tables (the same
+// names, units, ranges and --config), the work is the library's, and results cross as the
+// grasps.json text the CLI writes. Every graspga::Error becomes the Python exception of its
+// kind; the GIL is released while a scene is perceived and planned.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../../apps/exit_codes.hpp"
+#include "../../apps/plan_command.hpp"
+#include "../../apps/segment_command.hpp"
+#include "../../apps/yaml_config.hpp"
+#include "graspga/core/atomic_file.hpp"
+#include "graspga/core/error.hpp"
+#include "graspga/core/output_folder.hpp"
+#include "graspga/perception/camera.hpp"
+#include "graspga/perception/input.hpp"
+#include "graspga/perception/io.hpp"
+#include "graspga/perception/perceive.hpp"
+#include "graspga/planner/hand/hand_model.hpp"
+
+namespace py = pybind11;
+using namespace graspga;
+using namespace graspga::app;
+
+namespace {
+
+// --- exceptions ---------------------------------------------------------------------------
+
+/// The Python exception classes, one per ErrorKind, under graspga.Error (set at import).
+struct ErrorTypes {
+  PyObject* base = nullptr;
+  PyObject* kinds[7] = {};
+};
+ErrorTypes g_errors;
+
+const char* kind_name(ErrorKind k) {
+  switch (k) {
+    case ErrorKind::kUsage:
+      return "usage";
+    case ErrorKind::kBadInput:
+      return "bad_input";
+    case ErrorKind::kEmptyCloud:
+      return "empty_cloud";
+    case ErrorKind::kNoPlane:
+      return "no_plane";
+    case ErrorKind::kNoObject:
+      return "no_object";
+    case ErrorKind::kOutput:
+      return "output";
+    case ErrorKind::kNoPregrasp:
+      return "no_pregrasp";
+  }
+  return "internal";
+}
+
+/// A CLI11 parse error (an unknown option, a value out of range) as the CLI reports it.
+[[noreturn]] void throw_usage(const CLI::Error& e) { throw Error(ErrorKind::kUsage, e.what()); }
+
+// --- options --------------------------------------------------------------------------------
+
+/// CLI11 wants the arguments of App::parse(vector) in reverse order.
+void parse_args(CLI::App& app, std::vector<std::string> args) {
+  std::reverse(args.begin(), args.end());
+  try {
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    throw_usage(e);
+  }
+}
+
+/// `graspga plan`'s options, parsed from the arguments the Python layer built from keyword
+/// arguments (`max_q=30` -> `--max-q 30`); the hand loaded once.
+class PlannerCore {
+ public:
+  explicit PlannerCore(const std::vector<std::string>& args) {
+    app_.allow_extras(false);
+    add_plan_command(app_, o_);
+    std::vector<std::string> all = {"plan", "<arrays>"};
+    all.insert(all.end(), args.begin(), args.end());
+    parse_args(app_, all);
+    try {
+      resolve_plan_options(o_);
+    } catch (const CLI::Error& e) {
+      throw_usage(e);
+    }
+    hand_path_ = find_hand(o_.hand);
+    hand_ = std::make_unique<HandModel>(load_hand(hand_path_));
+  }
+
+  /// The options in force, as `graspga plan --print-config` prints them.
+  std::string describe() const { return describe_options(*o_.command); }
+  const HandModel& hand() const { return *hand_; }
+  int seed() const { return static_cast<int>(o_.params.search.seed); }
+
+  /// Perception options for one input: a file (`path`) or arrays (`path` empty).
+  PerceptionOptions perception_for(const std::string& path, const std::string& intrinsics_path,
+                                   const std::string& rgb_path, std::optional<double> depth_scale) const {
+    PerceptionOptions po = o_.perception;
+    po.input.path = path;
+    if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
+    if (!rgb_path.empty()) po.input.rgb_path = rgb_path;
+    if (depth_scale) po.input.depth_units_per_m = *depth_scale;
+    po.finalize();
+    return po;
+  }
+
+  /// Plans on a perceived input: grasps.json's text (timings included, write 0) and, when no
+  /// pregrasp was found, the message of the error `plan` ends with.
+  std::pair<std::string, std::string> plan(const PerceptionOptions& po, Perceived perceived,
+                                           std::chrono::steady_clock::time_point t0) const {
+    if (perceived.target < 0) throw Error(ErrorKind::kUsage, perceived.target_error);
+    const auto products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
+    nlohmann::json j = products->grasps;
+    const double total_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    j["timings_ms"] = products->timings(0.0, total_ms);
+    std::string error;
+    if (products->result.status == PlanStatus::kNoPregrasp) error = no_pregrasp_error(products->result).what();
+    return {j.dump(2) + '\n', error};
+  }
+
+ private:
+  CLI::App app_{"graspga"};
+  PlanOptions o_;
+  std::string hand_path_;
+  std::unique_ptr<HandModel> hand_;
+};
+
+/// `graspga segment`'s perception options, parsed the same way.
+PerceptionOptions segment_options(const std::vector<std::string>& args, const std::string& path,
+                                  std::optional<double> depth_scale) {
+  CLI::App app{"graspga"};
+  SegmentOptions o;
+  add_segment_command(app, o);
+  std::vector<std::string> all = {"segment", path.empty() ? "<arrays>" : path, "--out", "<none>"};
+  all.insert(all.end(), args.begin(), args.end());
+  parse_args(app, all);
+  if (!o.config.empty()) apply_config_file(*o.command, o.config);
+  PerceptionOptions po = o.perception;
+  if (path.empty()) po.input.path.clear();
+  if (depth_scale) po.input.depth_units_per_m = *depth_scale;
+  po.finalize();
+  return po;
+}
+
+// --- arrays -----------------------------------------------------------------------------------
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+using U8Array = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
+
+CameraIntrinsics intrinsics_from(const py::object& K_obj) {
+  const auto K = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(K_obj);
+  if (!K || K.ndim() != 2 || K.shape(0) != 3 || K.shape(1) != 3)
+    throw Error(ErrorKind::kBadInput, "K: expected a 3x3 camera matrix [[fx,0,cx],[0,fy,cy],[0,0,1]] in pixels");
+  CameraIntrinsics c;
+  c.fx = K.at(0, 0);
+  c.fy = K.at(1, 1);
+  c.cx = K.at(0, 2);
+  c.cy = K.at(1, 2);
+  return c;
+}
+
+RgbImage rgb_from(const py::object& obj, int width, int height) {
+  RgbImage rgb;
+  if (obj.is_none()) return rgb;
+  const auto a = U8Array::ensure(obj);
+  if (!a || a.ndim() != 3 || a.shape(2) != 3)
+    throw Error(ErrorKind::kBadInput, "rgb: expected an H x W x 3 array of 8-bit R, G, B");
+  if (a.shape(0) != height || a.shape(1) != width)
+    throw Error(ErrorKind::kBadInput, "rgb: the colour image is " + std::to_string(a.shape(1)) + "x" +
+                                          std::to_string(a.shape(0)) + " but the depth or points array is " +
+                                          std::to_string(width) + "x" + std::to_string(height));
+  rgb.width = width;
+  rgb.height = height;
+  rgb.pixels.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  const std::uint8_t* p = a.data();
+  for (std::size_t i = 0; i < rgb.pixels.size(); ++i) rgb.pixels[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
+  return rgb;
+}
+
+/// An input from numpy: an H x W depth array (float metres, or integer units with
+/// depth_scale units per metre) with K, or N x 3 / H x W x 3 points in metres.
+LoadedInput input_from_arrays(const py::array& data, const py::object& K, const py::object& rgb, double depth_scale) {
+  if (data.ndim() == 2 && data.shape(1) == 3 && K.is_none()) {  // N x 3 points
+    const auto a = FloatArray::ensure(data);
+    Cloud c;
+    c.width = static_cast<int>(a.shape(0));
+    c.height = 1;
+    c.points.resize(static_cast<std::size_t>(a.shape(0)));
+    for (std::size_t i = 0; i < c.points.size(); ++i) c.points[i] = {a.at(i, 0), a.at(i, 1), a.at(i, 2)};
+    if (!rgb.is_none()) throw Error(ErrorKind::kBadInput, "rgb: colours go with an H x W depth or points array");
+    return make_cloud_input(std::move(c));
+  }
+  if (data.ndim() == 3 && data.shape(2) == 3) {  // H x W x 3 organized points
+    const auto a = FloatArray::ensure(data);
+    Cloud c;
+    c.height = static_cast<int>(a.shape(0));
+    c.width = static_cast<int>(a.shape(1));
+    c.points.resize(static_cast<std::size_t>(a.shape(0) * a.shape(1)));
+    const float* p = a.data();
+    for (std::size_t i = 0; i < c.points.size(); ++i) c.points[i] = {p[3 * i], p[3 * i + 1], p[3 * i + 2]};
+    RgbImage colours = rgb_from(rgb, c.width, c.height);
+    return make_cloud_input(std::move(c), std::move(colours));
+  }
+  if (data.ndim() != 2)
+    throw Error(ErrorKind::kBadInput, "input array: expected an H x W depth image, N x 3 points or H x W x 3 points, got " +
+                                          std::to_string(data.ndim()) + " dimensions");
+  if (K.is_none())
+    throw Error(ErrorKind::kBadInput, "a depth array needs K, the 3x3 camera matrix in pixels (graspga.load_intrinsics)");
+  if (!(depth_scale > 0) || !std::isfinite(depth_scale))
+    throw Error(ErrorKind::kUsage, "depth_scale must be > 0 (units per metre), got " + std::to_string(depth_scale));
+  DepthImage d;
+  d.height = static_cast<int>(data.shape(0));
+  d.width = static_cast<int>(data.shape(1));
+  const char kind = data.dtype().kind();
+  if (kind != 'u' && kind != 'i' && kind != 'f')
+    throw Error(ErrorKind::kBadInput, std::string("depth array: expected float metres or integer units, got dtype kind '") +
+                                          kind + "'");
+  const bool integral = kind != 'f';
+  const auto a = FloatArray::ensure(data);
+  d.depth_m.assign(a.data(), a.data() + a.size());
+  if (integral) {  // as load_depth_image() scales a 16-bit file, so that both give the same metres
+    const float scale = static_cast<float>(1.0 / depth_scale);
+    for (float& z : d.depth_m) z *= scale;
+  }
+  RgbImage colours = rgb_from(rgb, d.width, d.height);
+  const CameraIntrinsics intrinsics = intrinsics_from(K);
+  return make_depth_input(std::move(d), intrinsics, std::move(colours));
+}
+
+py::array_t<float> points_array(const std::vector<Eigen::Vector3f>& pts) {
+  py::array_t<float> a({static_cast<py::ssize_t>(pts.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (int k = 0; k < 3; ++k) m(static_cast<py::ssize_t>(i), k) = pts[i][k];
+  return a;
+}
+
+py::array_t<float> vec3(const Eigen::Vector3f& v) {
+  py::array_t<float> a(3);
+  for (int k = 0; k < 3; ++k) a.mutable_at(k) = v[k];
+  return a;
+}
+
+/// segment()'s result: the scene as a dict of plain values and numpy arrays.
+py::dict scene_dict(const Perceived& p) {
+  const Scene& s = p.scene;
+  py::dict d;
+  d["has_table"] = s.has_table;
+  if (s.has_table) {
+    py::dict plane;
+    plane["normal_C"] = vec3(s.plane.normal_C);
+    plane["d_m"] = s.plane.d;
+    d["plane"] = plane;
+  } else {
+    d["plane"] = py::none();
+  }
+  d["plane_report"] = s.plane_report;
+  d["table_hull_C"] = points_array(s.table_hull_C);
+  const Cloud& c = p.input.cloud;
+  py::array_t<std::uint16_t> labels(c.organized() ? std::vector<py::ssize_t>{c.height, c.width}
+                                                  : std::vector<py::ssize_t>{static_cast<py::ssize_t>(s.labels.size())});
+  std::copy(s.labels.begin(), s.labels.end(), labels.mutable_data());
+  d["labels"] = labels;
+  py::list objects;
+  for (const auto& o : s.objects) {
+    py::dict od;
+    od["id"] = o.id;
+    od["status"] = std::string(o.status());
+    od["cut_by"] = o.cut_by;
+    od["points_C"] = points_array(o.points_C);
+    od["normals_C"] = points_array(o.normals_C);
+    od["centroid_C"] = vec3(o.centroid_C);
+    od["bbox_min_C"] = vec3(o.bbox_min_C);
+    od["bbox_max_C"] = vec3(o.bbox_max_C);
+    od["height_m"] = o.height_m;
+    od["input_point_count"] = o.input_point_count;
+    objects.append(od);
+  }
+  d["objects"] = objects;
+  d["target"] = p.target;
+  d["target_error"] = p.target_error;
+  d["warnings"] = p.warnings;
+  d["points"] = c.size();
+  d["organized"] = c.organized();
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_graspga, m) {
+  m.doc() = "graspga's C++ core (use the graspga package)";
+
+  // The exception classes: graspga.Error(RuntimeError) and one subclass per kind, each with
+  // `kind` (a name) and `exit_code` (the CLI's, docs/cli.md).
+  g_errors.base = PyErr_NewExceptionWithDoc("graspga.Error",
+                                            "A graspga error; `kind` names it, `exit_code` is the CLI's code for it.",
+                                            PyExc_RuntimeError, nullptr);
+  py::handle base(g_errors.base);
+  base.attr("kind") = "internal";
+  base.attr("exit_code") = 1;
+  m.attr("Error") = base;
+  const std::pair<ErrorKind, const char*> kinds[] = {
+      {ErrorKind::kUsage, "UsageError"},         {ErrorKind::kBadInput, "BadInputError"},
+      {ErrorKind::kEmptyCloud, "EmptyCloudError"}, {ErrorKind::kNoPlane, "NoPlaneError"},
+      {ErrorKind::kNoObject, "NoObjectError"},   {ErrorKind::kOutput, "OutputError"},
+      {ErrorKind::kNoPregrasp, "NoPregraspError"}};
+  for (const auto& [kind, name] : kinds) {
+    PyObject* bases = kind == ErrorKind::kUsage || kind == ErrorKind::kBadInput
+                          ? PyTuple_Pack(2, g_errors.base, PyExc_ValueError)
+                          : PyTuple_Pack(1, g_errors.base);
+    PyObject* t = PyErr_NewException((std::string("graspga.") + name).c_str(), bases, nullptr);
+    Py_DECREF(bases);
+    py::handle h(t);
+    h.attr("kind") = kind_name(kind);
+    h.attr("exit_code") = exit_code(kind);
+    m.attr(name) = h;
+    g_errors.kinds[static_cast<int>(kind)] = t;
+  }
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      PyErr_SetString(g_errors.kinds[static_cast<int>(e.kind())], e.what());
+    } catch (const CLI::Error& e) {
+      PyErr_SetString(g_errors.kinds[static_cast<int>(ErrorKind::kUsage)], e.what());
+    }
+  });
+
+  py::class_<PlannerCore>(m, "PlannerCore")
+      .def(py::init<const std::vector<std::string>&>(), py::arg("args"))
+      .def("describe", &PlannerCore::describe)
+      .def_property_readonly("hand_name", [](const PlannerCore& c) { return c.hand().name; })
+      .def_property_readonly("dof_names",
+                             [](const PlannerCore& c) {
+                               std::vector<std::string> names;
+                               for (const auto& d : c.hand().dofs) names.push_back(d.name);
+                               return names;
+                             })
+      .def(
+          "plan_file",
+          [](const PlannerCore& c, const std::string& path, const std::string& intrinsics, const std::string& rgb,
+             std::optional<double> depth_scale) {
+            const auto t0 = std::chrono::steady_clock::now();
+            py::gil_scoped_release release;
+            const PerceptionOptions po = c.perception_for(path, intrinsics, rgb, depth_scale);
+            Perceived perceived = perceive(po.input, po.seg, po.selector());
+            return c.plan(po, std::move(perceived), t0);
+          },
+          py::arg("path"), py::arg("intrinsics") = "", py::arg("rgb") = "", py::arg("depth_scale") = py::none())
+      .def(
+          "plan_arrays",
+          [](const PlannerCore& c, const py::array& data, const py::object& K, const py::object& rgb,
+             double depth_scale) {
+            const auto t0 = std::chrono::steady_clock::now();
+            LoadedInput in = input_from_arrays(data, K, rgb, depth_scale);  // with the GIL: reads numpy
+            py::gil_scoped_release release;
+            const PerceptionOptions po = c.perception_for("", "", "", std::nullopt);
+            Perceived perceived = perceive_loaded(std::move(in), po.seg, po.selector());
+            return c.plan(po, std::move(perceived), t0);
+          },
+          py::arg("data"), py::arg("K") = py::none(), py::arg("rgb") = py::none(), py::arg("depth_scale") = 1000.0);
+
+  m.def(
+      "segment_file",
+      [](const std::string& path, const std::vector<std::string>& args, const std::string& intrinsics,
+         const std::string& rgb, std::optional<double> depth_scale) {
+        Perceived p;
+        {
+          py::gil_scoped_release release;
+          std::vector<std::string> all = args;
+          if (!intrinsics.empty()) all.insert(all.end(), {"--intrinsics", intrinsics});
+          if (!rgb.empty()) all.insert(all.end(), {"--rgb", rgb});
+          const PerceptionOptions po = segment_options(all, path, depth_scale);
+          p = perceive(po.input, po.seg, po.selector());
+        }
+        return scene_dict(p);
+      },
+      py::arg("path"), py::arg("args"), py::arg("intrinsics") = "", py::arg("rgb") = "",
+      py::arg("depth_scale") = py::none());
+  m.def(
+      "segment_arrays",
+      [](const py::array& data, const std::vector<std::string>& args, const py::object& K, const py::object& rgb,
+         double depth_scale) {
+        LoadedInput in = input_from_arrays(data, K, rgb, depth_scale);
+        Perceived p;
+        {
+          py::gil_scoped_release release;
+          const PerceptionOptions po = segment_options(args, "", std::nullopt);
+          p = perceive_loaded(std::move(in), po.seg, po.selector());
+        }
+        return scene_dict(p);
+      },
+      py::arg("data"), py::arg("args"), py::arg("K") = py::none(), py::arg("rgb") = py::none(),
+      py::arg("depth_scale") = 1000.0);
+
+  m.def(
+      "load_depth",
+      [](const std::string& path, double depth_scale) {
+        DepthImage d;
+        {
+          py::gil_scoped_release release;
+          d = load_depth_image(path, depth_scale);
+        }
+        py::array_t<float> a({d.height, d.width});
+        std::copy(d.depth_m.begin(), d.depth_m.end(), a.mutable_data());
+        return a;
+      },
+      py::arg("path"), py::arg("depth_scale") = 1000.0);
+  m.def(
+      "load_rgb",
+      [](const std::string& path) {
+        const RgbImage img = load_rgb_image(path);
+        py::array_t<std::uint8_t> a({img.height, img.width, 3});
+        std::uint8_t* p = a.mutable_data();
+        for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+          p[3 * i] = img.pixels[i][0];
+          p[3 * i + 1] = img.pixels[i][1];
+          p[3 * i + 2] = img.pixels[i][2];
+        }
+        return a;
+      },
+      py::arg("path"));
+  m.def(
+      "load_intrinsics",
+      [](const std::string& path) {
+        const CameraIntrinsics K = load_intrinsics(path);
+        py::array_t<double> a({3, 3});
+        auto v = a.mutable_unchecked<2>();
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) v(i, j) = 0;
+        v(0, 0) = K.fx;
+        v(1, 1) = K.fy;
+        v(0, 2) = K.cx;
+        v(1, 2) = K.cy;
+        v(2, 2) = 1;
+        return py::make_tuple(a, K.width, K.height);
+      },
+      py::arg("path"));
+  m.def(
+      "load_points",
+      [](const std::string& path) {
+        Cloud c;
+        {
+          py::gil_scoped_release release;
+          InputSpec spec;
+          spec.path = path;
+          if (input_kind(path) == InputKind::kDepthImage)
+            throw Error(ErrorKind::kUsage, path + ": a depth image; use load_depth() and load_intrinsics()");
+          c = load_input(spec).cloud;
+        }
+        py::array_t<float> a = points_array(c.points);
+        if (c.organized()) return py::array_t<float>(a.reshape({c.height, c.width, 3}));
+        return a;
+      },
+      py::arg("path"));
+  m.def(
+      "write_outputs",
+      [](const std::string& folder, const std::map<std::string, std::string>& files) {
+        std::vector<std::string> names;
+        for (const auto& [name, text] : files) names.push_back(name);
+        OutputFolder out(folder, names, {});
+        for (const auto& [name, text] : files) write_file_atomically(out.file(name), text);
+      },
+      py::arg("folder"), py::arg("files"));
+  m.def("hand_dof_names", [](const std::string& hand) {
+    std::vector<std::string> names;
+    for (const auto& d : load_hand(find_hand(hand)).dofs) names.push_back(d.name);
+    return names;
+  });
+}

@@ -1,0 +1,96 @@
+"""import graspga: numpy in, grasps out, equal to the CLI's grasps.json for the same seed."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import graspga
+from conftest import GLASS, SHARED, cli_plan, comparable
+
+BUDGET = ["--evaluations", "8000", "--threads", "2"]
+BUDGET_KW = dict(evaluations=8000, threads=2)
+
+
+def test_depth_arrays_give_the_cli_grasps(tmp_path):
+    depth_png = os.path.join(GLASS, "depth.png")
+    cli = cli_plan(tmp_path, depth_png, "--seed", "3", *BUDGET)
+    depth = graspga.load_depth(depth_png)
+    K = graspga.load_intrinsics(os.path.join(GLASS, "camera_info.yaml"))
+    rgb = graspga.load_rgb(os.path.join(GLASS, "rgb.png"))
+    assert depth.shape == (480, 640) and depth.dtype == np.float32 and K.shape == (3, 3) and rgb.shape == (480, 640, 3)
+    result = graspga.Planner(hand="barrett", seed=3, **BUDGET_KW).plan(depth, K=K, rgb=rgb)
+    assert comparable(result.as_dict(), drop_input=True) == comparable(cli, drop_input=True)
+    assert result.as_dict()["input"]["points"] == cli["input"]["points"]
+    # The numbers as numpy: the top grasp's pose is grasps.json's matrix, X_CO * X_OB.
+    best = result.grasps[0]
+    assert best.pose_camera.shape == (4, 4)
+    np.testing.assert_allclose(best.pose_camera, np.array(cli["pregrasps"][0]["pose_camera"]["matrix"]))
+    np.testing.assert_allclose(result.X_CO @ best.pose_object, best.pose_camera, atol=1e-9)
+    assert set(best.dof_values) == set(graspga.Planner().dof_names)
+    assert result.status == cli["status"] and result.warnings == cli.get("warnings", [])
+
+
+def test_integer_depth_with_a_scale_is_the_same_as_metres(tmp_path):
+    depth = graspga.load_depth(os.path.join(GLASS, "depth.png"))  # the file holds millimetres
+    K = graspga.load_intrinsics(os.path.join(GLASS, "camera_info.yaml"))
+    planner = graspga.Planner(seed=5, evaluations=3000, threads=1)
+    a = planner.plan(depth, K=K)
+    b = planner.plan(np.round(depth * 1000).astype(np.uint16), K=K, depth_scale=1000)
+    assert comparable(a.as_dict()) == comparable(b.as_dict())
+    # In TUM's units (5000 a metre) the same scene: the same table and object, to 0.1 mm.
+    c = planner.plan(np.round(depth * 5000).astype(np.uint16), K=K, depth_scale=5000)
+    np.testing.assert_allclose(c.as_dict()["table_plane_C"], a.as_dict()["table_plane_C"], atol=1e-3)
+
+
+def test_a_file_input_gives_the_cli_grasps_exactly(tmp_path):
+    path = os.path.join(GLASS, "depth.png")
+    cli = cli_plan(tmp_path, path, "--seed", "4", *BUDGET)
+    result = graspga.Planner(seed=4, **BUDGET_KW).plan(path)
+    assert comparable(result.as_dict()) == comparable(cli)
+    # to_json() is grasps.json's text; save() writes it as the CLI does.
+    saved = result.save(tmp_path / "py")
+    with open(saved) as f:
+        assert json.load(f) == result.as_dict()
+    assert result.to_json() == open(saved).read()
+
+
+@pytest.mark.skipif(not os.path.isfile(os.path.join(SHARED, "object_only", "krylon.pcd")),
+                    reason="../shared/data/object_only/krylon.pcd not present")
+def test_points_array_gives_the_cli_grasps(tmp_path):
+    pcd = os.path.join(SHARED, "object_only", "krylon.pcd")
+    cli = cli_plan(tmp_path, pcd, "--seed", "2", "--no-table", *BUDGET)
+    points = graspga.load_points(pcd)
+    assert points.ndim == 2 and points.shape[1] == 3
+    result = graspga.Planner(seed=2, no_table=True, **BUDGET_KW).plan(points)
+    assert comparable(result.as_dict(), drop_input=True) == comparable(cli, drop_input=True)
+
+
+def test_segment_gives_arrays():
+    scene = graspga.segment(os.path.join(GLASS, "depth.png"))
+    assert scene.has_table and scene.target == 0 and len(scene.objects) == 1
+    obj = scene.objects[0]
+    assert obj.points_C.ndim == 2 and obj.points_C.shape[1] == 3 and obj.points_C.dtype == np.float32
+    assert obj.status == "complete"
+    assert scene.labels.shape == (480, 640)
+    n = scene.plane["normal_C"]
+    assert abs(np.linalg.norm(n) - 1) < 1e-5
+    # Object points lie above the table: on the normal's side, by up to the object's height.
+    heights = obj.points_C @ n + scene.plane["d_m"]
+    assert np.median(heights) > 0.01
+    assert 0.1 < obj.height_m < 0.15  # the generator's glass: 120 mm
+    # The same scene from arrays.
+    depth = graspga.load_depth(os.path.join(GLASS, "depth.png"))
+    K = graspga.load_intrinsics(os.path.join(GLASS, "camera_info.yaml"))
+    again = graspga.segment(depth, K=K)
+    np.testing.assert_array_equal(again.objects[0].points_C, obj.points_C)
+    np.testing.assert_array_equal(again.labels, scene.labels)
+
+
+def test_options_have_the_cli_names_and_checks():
+    p = graspga.Planner(hand="human", seed=9, max_q=40, standoff=60)
+    text = p.describe()
+    assert 'max-q: "40"' in text and 'standoff: "60"' in text and 'hand: "human"' in text
+    assert p.hand == "human" and len(p.dof_names) == 20
+    assert "Planner" in repr(p)
+    assert "evaluations" in graspga.Planner.__doc__ and graspga.Planner.plan.__doc__
