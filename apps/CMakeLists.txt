@@ -21,3 +21,8 @@ target_compile_definitions(graspga PRIVATE GRASPGA_PYTHON_EXECUTABLE="${PYTHON_E
 
 add_executable(graspga-make-scenes make_scenes.cpp)
 target_link_libraries(graspga-make-scenes PRIVATE graspga_evaluation CLI11::CLI11)
+
+# `cmake --install build`: the programs, and the bundled hands where the installed programs look
+# (PREFIX/share/graspga/hands, beside bin/); the Python package: python/CMakeLists.txt.
+install(TARGETS graspga graspga-make-scenes RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/hands/ DESTINATION share/graspga/hands)

@@ -79,8 +79,9 @@ int main(int argc, char** argv) {
   app.add_subcommand("batch",
                      "plan every scene of a manifest, one JSON line each, on a Dask cluster or this machine's cores "
                      "(resumable; Python: graspga batch --help)");
-  app.add_subcommand("manifest", "write a batch manifest for folders of depth images, clouds and meshes "
-                                 "(graspga manifest --help)");
+  app.add_subcommand("manifest",
+                     "write a batch manifest for folders of depth images, clouds and meshes "
+                     "(graspga manifest --help)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

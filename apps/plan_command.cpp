@@ -444,10 +444,14 @@ void resolve_plan_options(PlanOptions& o) {
 }
 
 nlohmann::json PlanProducts::timings(double write_ms, double total_ms) const {
-  return {{"load", perceived.load_ms},        {"segmentation", perceived.segment_ms},
-          {"reconstruction", reconstruction_ms}, {"problem_setup", problem_setup_ms},
-          {"search", result.search_ms},       {"verify_close_score", result.finish_ms},
-          {"write", write_ms},                {"total", total_ms}};
+  return {{"load", perceived.load_ms},
+          {"segmentation", perceived.segment_ms},
+          {"reconstruction", reconstruction_ms},
+          {"problem_setup", problem_setup_ms},
+          {"search", result.search_ms},
+          {"verify_close_score", result.finish_ms},
+          {"write", write_ms},
+          {"total", total_ms}};
 }
 
 std::unique_ptr<PlanProducts> plan_perceived(const PerceptionOptions& po, const PlannerParams& params, HandModel hand,

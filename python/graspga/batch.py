@@ -267,6 +267,8 @@ def _run_dask(todo, args, out, records, progress, say):
                 rec = json.loads(line)
                 if rec["id"] in out.done:
                     continue
+                rec["written_at"] = round(time.time(), 3)  # unix seconds, when this line was written
+                line = line[:-1] + ',"written_at":{}}}'.format(rec["written_at"])
                 out.append(line)
                 out.done[rec["id"]] = True
                 records.append(rec)

@@ -155,7 +155,7 @@ def _intrinsics_for(path):
 
 
 def find_inputs(folders):
-    """(kind, path) of the inputs under the folders, sorted: depth images (named depth* or in a
+    """(kind, path, folder) of the inputs under the folders, sorted: depth images (named depth* or in a
     depth/ folder), clouds (.pcd, .ply), meshes (.obj, .stl)."""
     found = []
     for top in folders:
@@ -170,12 +170,13 @@ def find_inputs(folders):
             for name in sorted(files):
                 p = os.path.join(d, name)
                 ext = os.path.splitext(name)[1].lower()
+                root = top if os.path.isdir(top) else os.path.dirname(top)
                 if _is_depth_image(p):
-                    found.append(("depth", p))
+                    found.append(("depth", p, root))
                 elif ext in CLOUD_EXT and not name.startswith(("object_", "labels", "scene")):
-                    found.append(("cloud", p))
+                    found.append(("cloud", p, root))
                 elif ext in MESH_EXT and not name.startswith("object_"):
-                    found.append(("mesh", p))
+                    found.append(("mesh", p, root))
     return found
 
 
@@ -196,17 +197,18 @@ def _render_views(meshes, views, scenes_dir, seed, make_scenes):
 
 def build(args):
     inputs = find_inputs(args.folders)
-    meshes = [p for k, p in inputs if k == "mesh"]
-    others = [(k, p) for k, p in inputs if k != "mesh"]
+    meshes = [p for k, p, _ in inputs if k == "mesh"]
+    others = [(k, p, top) for k, p, top in inputs if k != "mesh"]
     if args.views:
         make_scenes = args.make_scenes or os.environ.get("GRASPGA_MAKE_SCENES") or shutil.which("graspga-make-scenes") or os.path.join(
             os.path.dirname(os.path.abspath(sys.argv[0])), "graspga-make-scenes")
         if not os.path.exists(make_scenes):
             raise ManifestError("--views needs graspga-make-scenes (give --make-scenes PATH)", EXIT_USAGE)
         scenes_dir = args.scenes or os.path.join(os.path.dirname(os.path.abspath(args.out)), "scenes")
-        others += [("depth", p) for p in _render_views(meshes, args.views, scenes_dir, args.seeds[0], make_scenes)]
+        others += [("depth", p, scenes_dir)
+                   for p in _render_views(meshes, args.views, scenes_dir, args.seeds[0], make_scenes)]
     else:
-        others += [("mesh", p) for p in meshes]
+        others += [(k, p, top) for k, p, top in inputs if k == "mesh"]
     base = os.path.dirname(os.path.abspath(args.out))
     lines = []
     options = {}
@@ -220,7 +222,7 @@ def build(args):
         defaults["options"] = options
     lines.append(json.dumps({"defaults": defaults}))
     skipped = []
-    for kind, p in sorted(others, key=lambda kp: kp[1]):
+    for kind, p, top in sorted(others, key=lambda kp: kp[1]):
         rel = os.path.relpath(p, base)
         entry = {"input": rel}
         if kind == "depth":
@@ -232,7 +234,9 @@ def build(args):
                 entry["intrinsics"] = os.path.relpath(k, base)
             elif args.intrinsics:
                 entry["intrinsics"] = os.path.relpath(os.path.abspath(args.intrinsics), base)
-        name = os.path.splitext(rel)[0].replace(os.sep, "/")
+        name = os.path.splitext(os.path.relpath(p, top))[0].replace(os.sep, "/")
+        if len(args.folders) > 1 and top != (args.scenes or ""):
+            name = os.path.basename(os.path.normpath(top)) + "/" + name
         for seed in args.seeds:
             e = dict(entry, id=name if len(args.seeds) == 1 else "{}#seed{}".format(name, seed))
             e["options"] = {"seed": seed}

@@ -123,8 +123,7 @@ class PlannerCore {
     if (perceived.target < 0) throw Error(ErrorKind::kUsage, perceived.target_error);
     const auto products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
     nlohmann::json j = products->grasps;
-    const double total_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     j["timings_ms"] = products->timings(0.0, total_ms);
     std::string error;
     if (products->result.status == PlanStatus::kNoPregrasp) error = no_pregrasp_error(products->result).what();
@@ -215,10 +214,12 @@ LoadedInput input_from_arrays(const py::array& data, const py::object& K, const 
     return make_cloud_input(std::move(c), std::move(colours));
   }
   if (data.ndim() != 2)
-    throw Error(ErrorKind::kBadInput, "input array: expected an H x W depth image, N x 3 points or H x W x 3 points, got " +
-                                          std::to_string(data.ndim()) + " dimensions");
+    throw Error(ErrorKind::kBadInput,
+                "input array: expected an H x W depth image, N x 3 points or H x W x 3 points, got " +
+                    std::to_string(data.ndim()) + " dimensions");
   if (K.is_none())
-    throw Error(ErrorKind::kBadInput, "a depth array needs K, the 3x3 camera matrix in pixels (graspga.load_intrinsics)");
+    throw Error(ErrorKind::kBadInput,
+                "a depth array needs K, the 3x3 camera matrix in pixels (graspga.load_intrinsics)");
   if (!(depth_scale > 0) || !std::isfinite(depth_scale))
     throw Error(ErrorKind::kUsage, "depth_scale must be > 0 (units per metre), got " + std::to_string(depth_scale));
   DepthImage d;
@@ -226,8 +227,8 @@ LoadedInput input_from_arrays(const py::array& data, const py::object& K, const 
   d.width = static_cast<int>(data.shape(1));
   const char kind = data.dtype().kind();
   if (kind != 'u' && kind != 'i' && kind != 'f')
-    throw Error(ErrorKind::kBadInput, std::string("depth array: expected float metres or integer units, got dtype kind '") +
-                                          kind + "'");
+    throw Error(ErrorKind::kBadInput,
+                std::string("depth array: expected float metres or integer units, got dtype kind '") + kind + "'");
   const bool integral = kind != 'f';
   const auto a = FloatArray::ensure(data);
   d.depth_m.assign(a.data(), a.data() + a.size());
@@ -270,8 +271,9 @@ py::dict scene_dict(const Perceived& p) {
   d["plane_report"] = s.plane_report;
   d["table_hull_C"] = points_array(s.table_hull_C);
   const Cloud& c = p.input.cloud;
-  py::array_t<std::uint16_t> labels(c.organized() ? std::vector<py::ssize_t>{c.height, c.width}
-                                                  : std::vector<py::ssize_t>{static_cast<py::ssize_t>(s.labels.size())});
+  py::array_t<std::uint16_t> labels(c.organized()
+                                        ? std::vector<py::ssize_t>{c.height, c.width}
+                                        : std::vector<py::ssize_t>{static_cast<py::ssize_t>(s.labels.size())});
   std::copy(s.labels.begin(), s.labels.end(), labels.mutable_data());
   d["labels"] = labels;
   py::list objects;
@@ -313,9 +315,9 @@ PYBIND11_MODULE(_graspga, m) {
   base.attr("exit_code") = 1;
   m.attr("Error") = base;
   const std::pair<ErrorKind, const char*> kinds[] = {
-      {ErrorKind::kUsage, "UsageError"},         {ErrorKind::kBadInput, "BadInputError"},
+      {ErrorKind::kUsage, "UsageError"},           {ErrorKind::kBadInput, "BadInputError"},
       {ErrorKind::kEmptyCloud, "EmptyCloudError"}, {ErrorKind::kNoPlane, "NoPlaneError"},
-      {ErrorKind::kNoObject, "NoObjectError"},   {ErrorKind::kOutput, "OutputError"},
+      {ErrorKind::kNoObject, "NoObjectError"},     {ErrorKind::kOutput, "OutputError"},
       {ErrorKind::kNoPregrasp, "NoPregraspError"}};
   for (const auto& [kind, name] : kinds) {
     PyObject* bases = kind == ErrorKind::kUsage || kind == ErrorKind::kBadInput

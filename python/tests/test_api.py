@@ -94,3 +94,13 @@ def test_options_have_the_cli_names_and_checks():
     assert p.hand == "human" and len(p.dof_names) == 20
     assert "Planner" in repr(p)
     assert "evaluations" in graspga.Planner.__doc__ and graspga.Planner.plan.__doc__
+
+
+def test_the_documented_example_runs():
+    import subprocess
+    import sys
+    from conftest import ROOT
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "docs", "examples", "plan_glass.py")],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "top grasp: Q = " in r.stdout and "hand base in the camera frame" in r.stdout
