@@ -245,8 +245,8 @@ class Planner:
         return _finish(text, error)
 
     def __repr__(self):
-        return "Planner(hand={!r}, {})".format(self.hand, ", ".join(
-            "{}={!r}".format(k, v) for k, v in self.options.items() if k != "hand"))
+        return "Planner({})".format(", ".join(["hand={!r}".format(self.hand)] + [
+            "{}={!r}".format(k, v) for k, v in self.options.items() if k != "hand"]))
 
 
 class SceneObject:

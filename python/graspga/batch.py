@@ -82,6 +82,7 @@ class ResultsFile:
 
     def __init__(self, path):
         self.path = path
+        self.created = not os.path.exists(path)
         try:
             self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
         except OSError as e:
@@ -128,8 +129,11 @@ class ResultsFile:
     def close(self):
         try:
             os.fsync(self.fd)
+            empty = os.fstat(self.fd).st_size == 0
         finally:
             os.close(self.fd)
+        if self.created and empty:  # nothing written (e.g. the scheduler was not reached): leave nothing
+            os.unlink(self.path)
 
 
 # --- progress ---------------------------------------------------------------------------------
@@ -232,7 +236,11 @@ def _run_dask(todo, args, out, records, progress, say):
     cluster = None
     with dask.config.set({"distributed.scheduler.allowed-failures": args.retries}):
         if args.scheduler:
-            client = Client(args.scheduler, timeout=args.connect_timeout)
+            try:
+                client = Client(args.scheduler, timeout=args.connect_timeout)
+            except (OSError, TimeoutError, ValueError) as e:
+                raise BatchError("cannot reach the Dask scheduler at {} within {:g} s ({}: {})".format(
+                    args.scheduler, args.connect_timeout, type(e).__name__, e), EXIT_USAGE)
         else:
             workers = args.workers or os.cpu_count() or 1
             say("starting a local Dask cluster: {} worker processes, 1 thread each".format(workers))
