@@ -480,6 +480,38 @@ Error no_pregrasp_error(const PlanResult& result) {
   return Error(ErrorKind::kNoPregrasp, msg);
 }
 
+const std::vector<std::string>& plan_outputs() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"grasps.json", "convergence.csv", "convergence.png", "scene.ply", "view.html"};
+    n.insert(n.end(), segmentation_outputs().begin(), segmentation_outputs().end());
+    return n;
+  }();
+  return names;
+}
+
+nlohmann::json write_plan_outputs(OutputFolder& out, const PlanProducts& products, Clock::time_point t0) {
+  const auto t6 = Clock::now();
+  auto out_path = [&](const std::string& name) { return out.file(name); };
+  const PlanResult& result = products.result;
+  const GraspProblem& problem = *products.problem;
+  const PlanRun run{products.perception, products.params, products.perceived, *products.model, problem, result};
+  json j = products.grasps;
+  write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));
+  save_convergence_plot(out_path("convergence.png"), result.search, problem.hand().name);
+  save_scene_ply(out_path("scene.ply"), run);
+  const LoadedInput& input = products.perceived.input;
+  const bool overlay = input.cloud.organized() && input.intrinsics && !result.grasps.empty();
+  if (overlay)
+    save_overlay(out_path("overlay.png"), run);
+  else
+    save_view(out_path("view.png"), run);
+  save_plan_page(out_path("view.html"), run, j);
+  const auto t7 = Clock::now();
+  j["timings_ms"] = products.timings(ms(t6, t7), ms(t0, t7));
+  write_file_atomically(out_path("grasps.json"), j.dump(2) + '\n');
+  return j;
+}
+
 int run_plan(PlanOptions& o) {
   resolve_plan_options(o);
   if (o.print_config) {
@@ -491,8 +523,7 @@ int run_plan(PlanOptions& o) {
   const std::string hand_path = find_hand(o.hand);
   HandModel hand = load_hand(hand_path);  // a bad hand fails before any work
   // The output folder too: writable, and nothing there that graspga did not write.
-  std::vector<std::string> names = {"grasps.json", "convergence.csv", "convergence.png", "scene.ply", "view.html"};
-  names.insert(names.end(), segmentation_outputs().begin(), segmentation_outputs().end());
+  std::vector<std::string> names = plan_outputs();
   OutputFolder out(o.out, names, input_files(po.input, {o.config, hand_path, hand.urdf_path}));
   const auto t0 = Clock::now();
   Perceived perceived = perceive(po.input, po.seg, po.selector());
@@ -510,28 +541,14 @@ int run_plan(PlanOptions& o) {
   const std::unique_ptr<PlanProducts> products = plan_perceived(po, o.params, std::move(hand), std::move(perceived),
                                                                 [&](const HistoryRow& row) { bar.update(row); });
   bar.finish();
-  const auto t6 = Clock::now();
 
-  auto out_path = [&](const std::string& name) { return out.file(name); };
+  const json j = write_plan_outputs(out, *products, t0);
   const PlanResult& result = products->result;
-  const GraspProblem& problem = *products->problem;
-  const PlanRun run{products->perception, products->params, products->perceived, *products->model, problem, result};
-  json j = products->grasps;
-  write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));
-  save_convergence_plot(out_path("convergence.png"), result.search, problem.hand().name);
-  save_scene_ply(out_path("scene.ply"), run);
-  const LoadedInput& input = products->perceived.input;
-  const bool overlay = input.cloud.organized() && input.intrinsics && !result.grasps.empty();
-  if (overlay)
-    save_overlay(out_path("overlay.png"), run);
-  else
-    save_view(out_path("view.png"), run);
-  save_plan_page(out_path("view.html"), run, j);
   const auto t7 = Clock::now();
-  j["timings_ms"] = products->timings(ms(t6, t7), ms(t0, t7));
-  write_file_atomically(out_path("grasps.json"), j.dump(2) + '\n');
   if (result.status == PlanStatus::kNoPregrasp) throw no_pregrasp_error(result);
   if (!o.quiet) {
+    const PlanRun run{products->perception, products->params,   products->perceived,
+                      *products->model,     *products->problem, result};
     const std::size_t perception_warnings = run.perceived.warnings.size();
     std::vector<std::string> plan_warnings;
     if (j.contains("warnings"))

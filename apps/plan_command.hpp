@@ -1,6 +1,7 @@
 #pragma once
 // `graspga plan`: sensor data in, pregrasps and closed grasps out.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -54,6 +55,14 @@ struct PlanProducts {
 /// perception. `perceived.target` must be an object's id (>= 0).
 std::unique_ptr<PlanProducts> plan_perceived(const PerceptionOptions& po, const PlannerParams& params, HandModel hand,
                                              Perceived perceived, const ProgressCallback& progress = {});
+
+/// The names `plan` writes (OutputFolder patterns).
+const std::vector<std::string>& plan_outputs();
+
+/// Writes a plan's files into `out` (grasps.json last, with its timings_ms; `t0` is the
+/// plan's start, for the total) and returns grasps.json as written.
+nlohmann::json write_plan_outputs(OutputFolder& out, const PlanProducts& products,
+                                  std::chrono::steady_clock::time_point t0);
 
 /// The Error(kNoPregrasp) that `plan` ends with when no pregrasp was found: the evaluations
 /// and the diagnosis on one line.

@@ -125,8 +125,9 @@ class PlanResult:
     ``warnings`` (the lines the CLI prints), ``grasps`` (ranked), and every number of
     grasps.json in ``as_dict()`` / ``to_json()``."""
 
-    def __init__(self, text):
+    def __init__(self, text, handle=None):
         self._text = text
+        self._handle = handle
         self._d = _json.loads(text)
         d = self._d
         self.status = d["status"]
@@ -147,9 +148,14 @@ class PlanResult:
         return _json.loads(self._text)
 
     def save(self, folder):
-        """Writes grasps.json into ``folder`` (created) as the CLI does: whole or not at all,
-        and never over a file graspga did not write there (:class:`OutputError`)."""
-        _core.write_outputs(_path(folder, "folder"), {"grasps.json": self._text})
+        """Writes the files ``graspga plan`` writes into ``folder`` (created): grasps.json,
+        view.html (open it in a browser), overlay.png or view.png, scene.ply and the
+        convergence history; each whole or not at all, and never over a file graspga did not
+        write there, or over an input (:class:`OutputError`). Returns grasps.json's path.
+        grasps.json's ``timings_ms`` then count the writing too."""
+        if self._handle is None:
+            raise UsageError("this result holds no plan to save")
+        _core.save_plan(self._handle, _path(folder, "folder"))
         return _os.path.join(_os.fspath(folder), "grasps.json")
 
     def __repr__(self):
@@ -167,8 +173,8 @@ def _path(x, what):
     raise TypeError("{}: expected a file path or a numpy array, got {}".format(what, type(x).__name__))
 
 
-def _finish(text, error):
-    result = PlanResult(text)
+def _finish(text, error, handle):
+    result = PlanResult(text, handle)
     if error:
         e = NoPregraspError(error)
         e.result = result
@@ -232,17 +238,17 @@ class Planner:
             arr = _np.asarray(input)
             if intrinsics is not None:
                 raise UsageError("intrinsics: a file path goes with a file input; give K=... with an array")
-            text, error = self._core.plan_arrays(arr, None if K is None else _np.asarray(K, dtype=float),
+            text, error, handle = self._core.plan_arrays(arr, None if K is None else _np.asarray(K, dtype=float),
                                                  None if rgb is None else _np.asarray(rgb),
                                                  1000.0 if depth_scale is None else float(depth_scale))
         else:
             if K is not None:
                 raise UsageError("K: a camera matrix goes with an array input; give intrinsics=PATH with a file")
-            text, error = self._core.plan_file(_path(input, "input"),
+            text, error, handle = self._core.plan_file(_path(input, "input"),
                                                "" if intrinsics is None else _path(intrinsics, "intrinsics"),
                                                "" if rgb is None else _path(rgb, "rgb"),
                                                None if depth_scale is None else float(depth_scale))
-        return _finish(text, error)
+        return _finish(text, error, handle)
 
     def __repr__(self):
         return "Planner({})".format(", ".join(["hand={!r}".format(self.hand)] + [

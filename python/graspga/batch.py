@@ -19,6 +19,7 @@ import fcntl
 import json
 import logging
 import os
+import re
 import signal
 import socket
 import statistics
@@ -53,9 +54,17 @@ def _planner(hand, options):
     return _planners[key]
 
 
-def plan_scene(scene):
+def scene_folder(save_dir, scene_id):
+    """The folder of a scene's files under --save: its id, as a relative path of safe names."""
+    parts = [re.sub(r"[^A-Za-z0-9._#+-]", "_", p) for p in scene_id.split("/")]
+    parts = [p for p in parts if p not in ("", ".", "..")] or ["scene"]
+    return os.path.join(save_dir, *parts)
+
+
+def plan_scene(scene, save_dir=None):
     """Plans one manifest scene; returns its results line (JSON text, no newline). Every
-    graspga error is a result (``status`` "error" with its kind), never an exception."""
+    graspga error is a result (``status`` "error" with its kind), never an exception. With
+    ``save_dir`` the plan's files (view.html, grasps.json, ...) go to its folder there."""
     import graspga
     t0 = time.perf_counter()
     line = {"id": scene["id"], "input": scene["input"], "hand": scene["hand"]}
@@ -65,6 +74,13 @@ def plan_scene(scene):
                               depth_scale=scene.get("depth_scale"))
         line["status"] = result.status
         line["result"] = result.as_dict()
+        if save_dir:
+            folder = scene_folder(save_dir, scene["id"])
+            try:
+                result.save(folder)
+                line["saved"] = folder
+            except graspga.Error as e:
+                line["save_error"] = {"kind": e.kind, "exit_code": e.exit_code, "message": str(e)}
     except graspga.Error as e:
         line["status"] = "error"
         line["error"] = {"kind": e.kind, "exit_code": e.exit_code, "message": str(e)}
@@ -252,7 +268,9 @@ def _run_dask(todo, args, out, records, progress, say):
             if args.scheduler:
                 say("connected to {} ({} workers)".format(args.scheduler, n_workers))
             # Keys from the scene ids: a scene resubmitted by a second client is the same task.
-            futures = client.map(plan_scene, todo, key=["graspga-scene-" + s["id"] for s in todo], pure=False)
+            save_dir = os.path.abspath(args.save) if args.save else None
+            futures = client.map(plan_scene, todo, save_dir=save_dir, key=["graspga-scene-" + s["id"] for s in todo],
+                                 pure=False)
             by_key = {f.key: s for f, s in zip(futures, todo)}
             for future in as_completed(futures):
                 scene = by_key[future.key]
@@ -291,6 +309,9 @@ def _run_dask(todo, args, out, records, progress, say):
 def add_arguments(p):
     p.add_argument("manifest", help="the scenes: JSON Lines (docs/batch.md), e.g. from `graspga manifest`")
     p.add_argument("--out", required=True, help="results, one JSON line per scene (appended; a re-run resumes)")
+    p.add_argument("--save", metavar="DIR",
+                   help="also write each scene's files (view.html, grasps.json, overlay.png, ...) into DIR/ID/ "
+                        "(on the workers: a folder they all reach)")
     p.add_argument("--scheduler", help="a Dask scheduler's address (tcp://host:8786); default: a local cluster")
     p.add_argument("--workers", type=int, default=0,
                    help="local cluster: worker processes (default: this machine's cores)")

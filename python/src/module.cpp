@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "../../apps/exit_codes.hpp"
@@ -80,6 +81,13 @@ void parse_args(CLI::App& app, std::vector<std::string> args) {
   }
 }
 
+/// A plan's products kept with its result, for PlanResult.save() (the CLI's files).
+struct PlanHandle {
+  std::shared_ptr<const PlanProducts> products;
+  std::vector<std::string> inputs;  ///< files the plan read: never written over
+  std::chrono::steady_clock::time_point t0;
+};
+
 /// `graspga plan`'s options, parsed from the arguments the Python layer built from keyword
 /// arguments (`max_q=30` -> `--max-q 30`); the hand loaded once.
 class PlannerCore {
@@ -116,18 +124,19 @@ class PlannerCore {
     return po;
   }
 
-  /// Plans on a perceived input: grasps.json's text (timings included, write 0) and, when no
-  /// pregrasp was found, the message of the error `plan` ends with.
-  std::pair<std::string, std::string> plan(const PerceptionOptions& po, Perceived perceived,
-                                           std::chrono::steady_clock::time_point t0) const {
+  /// Plans on a perceived input: grasps.json's text (timings included, write 0), when no
+  /// pregrasp was found the message of the error `plan` ends with, and the products.
+  std::tuple<std::string, std::string, PlanHandle> plan(const PerceptionOptions& po, Perceived perceived,
+                                                        std::chrono::steady_clock::time_point t0) const {
     if (perceived.target < 0) throw Error(ErrorKind::kUsage, perceived.target_error);
-    const auto products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
+    std::shared_ptr<const PlanProducts> products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
     nlohmann::json j = products->grasps;
     const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     j["timings_ms"] = products->timings(0.0, total_ms);
     std::string error;
     if (products->result.status == PlanStatus::kNoPregrasp) error = no_pregrasp_error(products->result).what();
-    return {j.dump(2) + '\n', error};
+    PlanHandle handle{products, input_files(po.input, {o_.config, hand_path_, hand_->urdf_path}), t0};
+    return {j.dump(2) + '\n', error, std::move(handle)};
   }
 
  private:
@@ -468,15 +477,15 @@ PYBIND11_MODULE(_graspga, m) {
         return a;
       },
       py::arg("path"));
+  py::class_<PlanHandle>(m, "PlanHandle");
   m.def(
-      "write_outputs",
-      [](const std::string& folder, const std::map<std::string, std::string>& files) {
-        std::vector<std::string> names;
-        for (const auto& [name, text] : files) names.push_back(name);
-        OutputFolder out(folder, names, {});
-        for (const auto& [name, text] : files) write_file_atomically(out.file(name), text);
+      "save_plan",
+      [](const PlanHandle& h, const std::string& folder) {
+        py::gil_scoped_release release;
+        OutputFolder out(folder, plan_outputs(), h.inputs);
+        return write_plan_outputs(out, *h.products, h.t0).dump(2) + '\n';
       },
-      py::arg("folder"), py::arg("files"));
+      py::arg("handle"), py::arg("folder"));
   m.def("hand_dof_names", [](const std::string& hand) {
     std::vector<std::string> names;
     for (const auto& d : load_hand(find_hand(hand)).dofs) names.push_back(d.name);

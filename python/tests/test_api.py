@@ -48,11 +48,14 @@ def test_a_file_input_gives_the_cli_grasps_exactly(tmp_path):
     cli = cli_plan(tmp_path, path, "--seed", "4", *BUDGET)
     result = graspga.Planner(seed=4, **BUDGET_KW).plan(path)
     assert comparable(result.as_dict()) == comparable(cli)
-    # to_json() is grasps.json's text; save() writes it as the CLI does.
+    # to_json() is grasps.json's text; save() writes the CLI's files.
     saved = result.save(tmp_path / "py")
     with open(saved) as f:
-        assert json.load(f) == result.as_dict()
-    assert result.to_json() == open(saved).read()
+        assert comparable(json.load(f)) == comparable(result.as_dict())
+    for name in ("overlay.png", "convergence.png", "convergence.csv"):
+        assert (tmp_path / "py" / name).stat().st_size > 0
+    assert (tmp_path / "py" / "view.html").read_bytes() == (tmp_path / "cli" / "view.html").read_bytes()
+    assert (tmp_path / "py" / "scene.ply").read_bytes() == (tmp_path / "cli" / "scene.ply").read_bytes()
 
 
 @pytest.mark.skipif(not os.path.isfile(os.path.join(SHARED, "object_only", "krylon.pcd")),

@@ -182,12 +182,17 @@ def test_bad_manifests_and_outputs(tmp_path):
     # A scene whose input fails is a line with its error kind, and the others still run.
     manifest = write_manifest(tmp_path / "m-err.jsonl", n=1,
                               extra=[json.dumps({"id": "missing", "input": "missing/depth.png"})])
-    p = batch(str(manifest), "--out", str(tmp_path / "r2.jsonl"), "--workers", "1")
+    p = batch(str(manifest), "--out", str(tmp_path / "r2.jsonl"), "--workers", "1", "--save", str(tmp_path / "files"))
     _, err = p.communicate(timeout=300)
     assert p.returncode == 0, err
     by_id = {r["id"]: r for r in read_results(tmp_path / "r2.jsonl")}
     assert by_id["missing"]["status"] == "error" and by_id["missing"]["error"]["kind"] == "bad_input"
     assert by_id["scene-00"]["status"] in ("holds", "weak", "none_hold")
+    # --save: the CLI's files of each planned scene, in a folder named after its id.
+    assert by_id["scene-00"]["saved"] == str(tmp_path / "files" / "scene-00")
+    for name in ("grasps.json", "view.html", "overlay.png", "scene.ply"):
+        assert (tmp_path / "files" / "scene-00" / name).is_file(), name
+    assert not (tmp_path / "files" / "missing").exists()
 
 
 def test_manifest_builder(tmp_path):
