@@ -125,9 +125,8 @@ class PlanResult:
     ``warnings`` (the lines the CLI prints), ``grasps`` (ranked), and every number of
     grasps.json in ``as_dict()`` / ``to_json()``."""
 
-    def __init__(self, text, handle=None):
+    def __init__(self, text):
         self._text = text
-        self._handle = handle
         self._d = _json.loads(text)
         d = self._d
         self.status = d["status"]
@@ -147,17 +146,6 @@ class PlanResult:
         """grasps.json as a dict (a copy)."""
         return _json.loads(self._text)
 
-    def save(self, folder):
-        """Writes the files ``graspga plan`` writes into ``folder`` (created): grasps.json,
-        view.html (open it in a browser), overlay.png or view.png, scene.ply and the
-        convergence history; each whole or not at all, and never over a file graspga did not
-        write there, or over an input (:class:`OutputError`). Returns grasps.json's path.
-        grasps.json's ``timings_ms`` then count the writing too."""
-        if self._handle is None:
-            raise UsageError("this result holds no plan to save")
-        _core.save_plan(self._handle, _path(folder, "folder"))
-        return _os.path.join(_os.fspath(folder), "grasps.json")
-
     def __repr__(self):
         return "PlanResult(status={!r}, hand={!r}, grasps={}, warnings={})".format(
             self.status, self.hand, len(self.grasps), len(self.warnings))
@@ -173,8 +161,8 @@ def _path(x, what):
     raise TypeError("{}: expected a file path or a numpy array, got {}".format(what, type(x).__name__))
 
 
-def _finish(text, error, handle):
-    result = PlanResult(text, handle)
+def _finish(text, error):
+    result = PlanResult(text)
     if error:
         e = NoPregraspError(error)
         e.result = result
@@ -196,13 +184,13 @@ class Planner:
     used from several Python threads at once; the GIL is released while planning.
     """
 
-    _CLI_ONLY = ("out", "quiet", "q", "print_config")
+    _CLI_ONLY = ("out", "quiet", "q", "print_config")  # out: a plan()'s argument
 
     def __init__(self, hand="barrett", **options):
         for name in self._CLI_ONLY:
             if name in options:
-                raise UsageError("{}: an option of the command line only (a plan's result is returned; "
-                                 "PlanResult.save(folder) writes grasps.json)".format(name))
+                raise UsageError("{}: not a Planner option (a plan's result is returned; plan(..., out=folder) "
+                                 "writes the CLI's files)".format(name))
         self.options = dict(options, hand=hand)
         self._core = _core.PlannerCore(option_args(self.options))
 
@@ -220,7 +208,7 @@ class Planner:
         """The options in force with their units (``graspga plan --print-config``)."""
         return self._core.describe()
 
-    def plan(self, input, K=None, rgb=None, depth_scale=None, intrinsics=None):
+    def plan(self, input, K=None, rgb=None, depth_scale=None, intrinsics=None, out=None):
         """Plans grasps of the target object in one scene.
 
         input: a file (depth image, .pcd/.ply cloud, .obj/.stl/.ply mesh; a depth image's
@@ -229,26 +217,31 @@ class Planner:
         units per metre, default 1000) with ``K`` (3x3, pixels) and optional ``rgb``
         (H x W x 3 uint8); N x 3 points or H x W x 3 organized points (metres, camera frame).
         intrinsics / rgb (for a file input): paths, as the CLI's --intrinsics and --rgb.
+        out: a folder to write the files ``graspga plan --out`` writes (grasps.json, view.html,
+        overlay.png or view.png, scene.ply, the convergence history), checked before any work
+        as the CLI checks it (:class:`OutputError`: not writable, or it would replace an input
+        or a file graspga did not write there).
 
         Returns a :class:`PlanResult`. Raises :class:`NoPregraspError` (with ``.result``,
         whose ``diagnosis`` says why) when no collision-free pregrasp was found, and the
         other :class:`Error` kinds for bad input, no table, no object.
         """
+        out_dir = "" if out is None else _path(out, "out")
         if _is_array(input):
             arr = _np.asarray(input)
             if intrinsics is not None:
                 raise UsageError("intrinsics: a file path goes with a file input; give K=... with an array")
-            text, error, handle = self._core.plan_arrays(arr, None if K is None else _np.asarray(K, dtype=float),
+            text, error = self._core.plan_arrays(arr, None if K is None else _np.asarray(K, dtype=float),
                                                  None if rgb is None else _np.asarray(rgb),
-                                                 1000.0 if depth_scale is None else float(depth_scale))
+                                                 1000.0 if depth_scale is None else float(depth_scale), out_dir)
         else:
             if K is not None:
                 raise UsageError("K: a camera matrix goes with an array input; give intrinsics=PATH with a file")
-            text, error, handle = self._core.plan_file(_path(input, "input"),
+            text, error = self._core.plan_file(_path(input, "input"),
                                                "" if intrinsics is None else _path(intrinsics, "intrinsics"),
                                                "" if rgb is None else _path(rgb, "rgb"),
-                                               None if depth_scale is None else float(depth_scale))
-        return _finish(text, error, handle)
+                                               None if depth_scale is None else float(depth_scale), out_dir)
+        return _finish(text, error)
 
     def __repr__(self):
         return "Planner({})".format(", ".join(["hand={!r}".format(self.hand)] + [

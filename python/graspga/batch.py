@@ -70,17 +70,13 @@ def plan_scene(scene, save_dir=None):
     line = {"id": scene["id"], "input": scene["input"], "hand": scene["hand"]}
     try:
         planner = _planner(scene["hand"], scene["options"])
+        folder = scene_folder(save_dir, scene["id"]) if save_dir else None
         result = planner.plan(scene["input"], intrinsics=scene.get("intrinsics"), rgb=scene.get("rgb"),
-                              depth_scale=scene.get("depth_scale"))
+                              depth_scale=scene.get("depth_scale"), out=folder)
         line["status"] = result.status
         line["result"] = result.as_dict()
-        if save_dir:
-            folder = scene_folder(save_dir, scene["id"])
-            try:
-                result.save(folder)
-                line["saved"] = folder
-            except graspga.Error as e:
-                line["save_error"] = {"kind": e.kind, "exit_code": e.exit_code, "message": str(e)}
+        if folder:
+            line["saved"] = folder
     except graspga.Error as e:
         line["status"] = "error"
         line["error"] = {"kind": e.kind, "exit_code": e.exit_code, "message": str(e)}

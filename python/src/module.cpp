@@ -81,13 +81,6 @@ void parse_args(CLI::App& app, std::vector<std::string> args) {
   }
 }
 
-/// A plan's products kept with its result, for PlanResult.save() (the CLI's files).
-struct PlanHandle {
-  std::shared_ptr<const PlanProducts> products;
-  std::vector<std::string> inputs;  ///< files the plan read: never written over
-  std::chrono::steady_clock::time_point t0;
-};
-
 /// `graspga plan`'s options, parsed from the arguments the Python layer built from keyword
 /// arguments (`max_q=30` -> `--max-q 30`); the hand loaded once.
 class PlannerCore {
@@ -124,19 +117,32 @@ class PlannerCore {
     return po;
   }
 
-  /// Plans on a perceived input: grasps.json's text (timings included, write 0), when no
-  /// pregrasp was found the message of the error `plan` ends with, and the products.
-  std::tuple<std::string, std::string, PlanHandle> plan(const PerceptionOptions& po, Perceived perceived,
-                                                        std::chrono::steady_clock::time_point t0) const {
+  /// The output folder of `out` (nullopt for ""), checked before any work as the CLI's
+  /// --out is: writable, and never over an input or a file graspga did not write.
+  std::optional<OutputFolder> output_folder(const std::string& out, const InputSpec& input) const {
+    if (out.empty()) return std::nullopt;
+    return OutputFolder(out, plan_outputs(), input_files(input, {o_.config, hand_path_, hand_->urdf_path}));
+  }
+
+  /// Plans on a perceived input: grasps.json's text, and when no pregrasp was found the
+  /// message of the error `plan` ends with. With `out`, the CLI's files are written there
+  /// first (grasps.json's timings then count the writing).
+  std::pair<std::string, std::string> plan(const PerceptionOptions& po, Perceived perceived,
+                                           std::chrono::steady_clock::time_point t0,
+                                           std::optional<OutputFolder>& out) const {
     if (perceived.target < 0) throw Error(ErrorKind::kUsage, perceived.target_error);
-    std::shared_ptr<const PlanProducts> products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
-    nlohmann::json j = products->grasps;
-    const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    j["timings_ms"] = products->timings(0.0, total_ms);
+    const auto products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
+    nlohmann::json j;
+    if (out) {
+      j = write_plan_outputs(*out, *products, t0);
+    } else {
+      j = products->grasps;
+      const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      j["timings_ms"] = products->timings(0.0, total_ms);
+    }
     std::string error;
     if (products->result.status == PlanStatus::kNoPregrasp) error = no_pregrasp_error(products->result).what();
-    PlanHandle handle{products, input_files(po.input, {o_.config, hand_path_, hand_->urdf_path}), t0};
-    return {j.dump(2) + '\n', error, std::move(handle)};
+    return {j.dump(2) + '\n', error};
   }
 
  private:
@@ -363,26 +369,30 @@ PYBIND11_MODULE(_graspga, m) {
       .def(
           "plan_file",
           [](const PlannerCore& c, const std::string& path, const std::string& intrinsics, const std::string& rgb,
-             std::optional<double> depth_scale) {
+             std::optional<double> depth_scale, const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
             py::gil_scoped_release release;
             const PerceptionOptions po = c.perception_for(path, intrinsics, rgb, depth_scale);
+            std::optional<OutputFolder> folder = c.output_folder(out, po.input);
             Perceived perceived = perceive(po.input, po.seg, po.selector());
-            return c.plan(po, std::move(perceived), t0);
+            return c.plan(po, std::move(perceived), t0, folder);
           },
-          py::arg("path"), py::arg("intrinsics") = "", py::arg("rgb") = "", py::arg("depth_scale") = py::none())
+          py::arg("path"), py::arg("intrinsics") = "", py::arg("rgb") = "", py::arg("depth_scale") = py::none(),
+          py::arg("out") = "")
       .def(
           "plan_arrays",
           [](const PlannerCore& c, const py::array& data, const py::object& K, const py::object& rgb,
-             double depth_scale) {
+             double depth_scale, const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
             LoadedInput in = input_from_arrays(data, K, rgb, depth_scale);  // with the GIL: reads numpy
             py::gil_scoped_release release;
             const PerceptionOptions po = c.perception_for("", "", "", std::nullopt);
+            std::optional<OutputFolder> folder = c.output_folder(out, po.input);
             Perceived perceived = perceive_loaded(std::move(in), po.seg, po.selector());
-            return c.plan(po, std::move(perceived), t0);
+            return c.plan(po, std::move(perceived), t0, folder);
           },
-          py::arg("data"), py::arg("K") = py::none(), py::arg("rgb") = py::none(), py::arg("depth_scale") = 1000.0);
+          py::arg("data"), py::arg("K") = py::none(), py::arg("rgb") = py::none(), py::arg("depth_scale") = 1000.0,
+          py::arg("out") = "");
 
   m.def(
       "segment_file",
@@ -477,15 +487,6 @@ PYBIND11_MODULE(_graspga, m) {
         return a;
       },
       py::arg("path"));
-  py::class_<PlanHandle>(m, "PlanHandle");
-  m.def(
-      "save_plan",
-      [](const PlanHandle& h, const std::string& folder) {
-        py::gil_scoped_release release;
-        OutputFolder out(folder, plan_outputs(), h.inputs);
-        return write_plan_outputs(out, *h.products, h.t0).dump(2) + '\n';
-      },
-      py::arg("handle"), py::arg("folder"));
   m.def("hand_dof_names", [](const std::string& hand) {
     std::vector<std::string> names;
     for (const auto& d : load_hand(find_hand(hand)).dofs) names.push_back(d.name);

@@ -48,10 +48,13 @@ def test_a_file_input_gives_the_cli_grasps_exactly(tmp_path):
     cli = cli_plan(tmp_path, path, "--seed", "4", *BUDGET)
     result = graspga.Planner(seed=4, **BUDGET_KW).plan(path)
     assert comparable(result.as_dict()) == comparable(cli)
-    # to_json() is grasps.json's text; save() writes the CLI's files.
-    saved = result.save(tmp_path / "py")
-    with open(saved) as f:
-        assert comparable(json.load(f)) == comparable(result.as_dict())
+    # plan(out=...) writes the CLI's files; to_json() is grasps.json's text.
+    again = graspga.Planner(seed=4, **BUDGET_KW).plan(path, out=tmp_path / "py")
+    with open(tmp_path / "py" / "grasps.json") as f:
+        assert f.read() == again.to_json()
+        assert comparable(again.as_dict()) == comparable(cli)
+    for name in ("view.html", "scene.ply", "convergence.csv", "overlay.png"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     for name in ("overlay.png", "convergence.png", "convergence.csv"):
         assert (tmp_path / "py" / name).stat().st_size > 0
     assert (tmp_path / "py" / "view.html").read_bytes() == (tmp_path / "cli" / "view.html").read_bytes()

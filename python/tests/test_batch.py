@@ -192,7 +192,7 @@ def test_bad_manifests_and_outputs(tmp_path):
     assert by_id["scene-00"]["saved"] == str(tmp_path / "files" / "scene-00")
     for name in ("grasps.json", "view.html", "overlay.png", "scene.ply"):
         assert (tmp_path / "files" / "scene-00" / name).is_file(), name
-    assert not (tmp_path / "files" / "missing").exists()
+    assert not (tmp_path / "files" / "missing" / "grasps.json").exists()
 
 
 def test_manifest_builder(tmp_path):

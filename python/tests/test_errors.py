@@ -1,5 +1,6 @@
 """Every error kind raised as its exception (with the CLI's exit code), never a crash."""
 import os
+import shutil
 import stat
 
 import numpy as np
@@ -97,14 +98,21 @@ def test_no_pregrasp_carries_the_result():
 
 
 def test_output(tmp_path):
-    result = graspga.Planner(**FAST).plan(table_points(with_object=True))
     (tmp_path / "grasps.json").write_text("the user's own file\n")
     with pytest.raises(graspga.OutputError, match="grasps.json"):
-        result.save(tmp_path)
+        graspga.Planner(**FAST).plan(table_points(with_object=True), out=tmp_path)
     assert (tmp_path / "grasps.json").read_text() == "the user's own file\n"
+    # Never over an input: a depth image named as one of plan's outputs, planned into its folder.
+    d = tmp_path / "input"
+    d.mkdir()
+    shutil.copy(os.path.join(GLASS, "depth.png"), d / "overlay.png")
+    shutil.copy(os.path.join(GLASS, "camera_info.yaml"), d / "camera_info.yaml")
+    with pytest.raises(graspga.OutputError, match="overlay.png"):
+        graspga.Planner(**FAST).plan(str(d / "overlay.png"), out=d)
+    assert (d / "overlay.png").read_bytes() == open(os.path.join(GLASS, "depth.png"), "rb").read()
     if os.geteuid() != 0:  # root writes anywhere
         ro = tmp_path / "ro"
         ro.mkdir()
         ro.chmod(stat.S_IRUSR | stat.S_IXUSR)
         with pytest.raises(graspga.OutputError):
-            result.save(ro)
+            graspga.Planner(**FAST).plan(table_points(with_object=True), out=ro)
