@@ -7,7 +7,13 @@
 if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
 endif()
-find_package(pybind11 2.6 CONFIG REQUIRED)  # Debian: pybind11-dev (its FindPythonLibsNew needs python3-dev)
+# Debian: pybind11-dev (its FindPythonLibsNew needs python3-dev).
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(WARNING "pybind11 not found: the Python module (import graspga, graspga batch) is not built; "
+                  "install pybind11-dev and python3-dev (scripts/setup.sh does), or -DGRASPGA_PYTHON=OFF")
+  return()
+endif()
 
 set(GRASPGA_PY_DIR ${CMAKE_BINARY_DIR}/python/graspga)
 # NO_EXTRAS: no LTO (the libraries are not built with it; linking stays quick on 2 cores).

@@ -61,11 +61,36 @@ def scene_folder(save_dir, scene_id):
     return os.path.join(save_dir, *parts)
 
 
+_malloc_tuned = False
+
+
+def _tune_malloc():
+    """Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which turns off glibc's
+    dynamic mmap threshold: every large buffer of a plan is then mapped and unmapped again.
+    A fixed 32 MiB threshold (the dynamic one's ceiling) and a 64 MiB trim threshold give
+    the allocation pattern of a plain process back (glibc only; elsewhere nothing)."""
+    global _malloc_tuned
+    if _malloc_tuned:
+        return
+    _malloc_tuned = True
+    if os.environ.get("MALLOC_TRIM_THRESHOLD_") is None or os.environ.get("GRASPGA_KEEP_MALLOC"):
+        return
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None)
+        M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+        libc.mallopt(M_MMAP_THRESHOLD, 32 << 20)
+        libc.mallopt(M_TRIM_THRESHOLD, 64 << 20)
+    except (OSError, AttributeError):
+        pass
+
+
 def plan_scene(scene, save_dir=None):
     """Plans one manifest scene; returns its results line (JSON text, no newline). Every
     graspga error is a result (``status`` "error" with its kind), never an exception. With
     ``save_dir`` the plan's files (view.html, grasps.json, ...) go to its folder there."""
     import graspga
+    _tune_malloc()
     t0 = time.perf_counter()
     line = {"id": scene["id"], "input": scene["input"], "hand": scene["hand"]}
     try:
@@ -246,7 +271,10 @@ def _run_dask(todo, args, out, records, progress, say):
     from distributed import Client, LocalCluster, as_completed
     from distributed.scheduler import KilledWorker
     cluster = None
-    with dask.config.set({"distributed.scheduler.allowed-failures": args.retries}):
+    # A local cluster's workers (the setting travels with the workers it spawns) run without
+    # the statistical profiler, which samples the task thread every 10 ms.
+    with dask.config.set({"distributed.scheduler.allowed-failures": args.retries,
+                          "distributed.worker.profile.enabled": False}):
         if args.scheduler:
             try:
                 client = Client(args.scheduler, timeout=args.connect_timeout)

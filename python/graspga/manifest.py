@@ -218,6 +218,8 @@ def build(args):
         k, v = kv.split("=", 1)
         options[k.replace("-", "_")] = _value(v)
     defaults = {"hand": args.hand}
+    if args.depth_scale is not None:
+        defaults["depth_scale"] = args.depth_scale
     if options:
         defaults["options"] = options
     lines.append(json.dumps({"defaults": defaults}))
@@ -280,6 +282,8 @@ def main(argv=None):
     p.add_argument("--option", action="append", metavar="NAME=VALUE",
                    help="a graspga plan option for every scene, e.g. --option evaluations=20000 (repeatable)")
     p.add_argument("--intrinsics", help="camera_info.yaml for depth images that have none beside them")
+    p.add_argument("--depth-scale", type=float,
+                   help="16-bit depth units per metre of every depth image (default 1000 = mm; TUM RGB-D: 5000)")
     p.add_argument("--views", type=int, default=0,
                    help="render this many table-top views of each mesh (graspga-make-scenes) instead of planning "
                         "on the mesh itself")
@@ -293,6 +297,8 @@ def main(argv=None):
             raise ValueError
     except ValueError:
         p.error("--seeds: expected non-negative integers separated by commas")
+    if args.depth_scale is not None and not (0 < args.depth_scale < 1e9):
+        p.error("--depth-scale must be > 0 (units per metre)")
     if args.views < 0 or args.views > 1000:
         p.error("--views must be 0 to 1000")
     try:
