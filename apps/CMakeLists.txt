@@ -9,7 +9,9 @@ target_compile_definitions(graspga_cli PRIVATE GRASPGA_SOURCE_DIR="${PROJECT_SOU
 
 add_executable(graspga main.cpp)
 target_link_libraries(graspga PRIVATE graspga_cli)
-# `graspga batch` / `manifest` run the Python package with the Python it was built for.
+# `graspga batch` / `manifest` run the Python package with the Python it was built for: the
+# system's, where Debian's numpy, pytest and Dask are (not a pyenv or conda python3 earlier on
+# PATH); -DPYTHON_EXECUTABLE=... chooses another. python/ builds the module for the same one.
 if(NOT PYTHON_EXECUTABLE)
   if(EXISTS /usr/bin/python3)
     set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")

@@ -2,11 +2,7 @@
 # package around it (python/graspga/*.py), assembled in build/python/graspga so that
 # `PYTHONPATH=build/python python3 -c "import graspga"` works from the build tree, and
 # installed by `cmake --install` into the system Python's dist-packages.
-# The system's Python, where Debian's numpy, pytest and Dask are (not a pyenv or conda one
-# earlier on PATH); -DPYTHON_EXECUTABLE=... chooses another.
-if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
-endif()
+# PYTHON_EXECUTABLE (the system's Python) is chosen in apps/CMakeLists.txt.
 # Debian: pybind11-dev (its FindPythonLibsNew needs python3-dev).
 find_package(pybind11 2.6 CONFIG QUIET)
 if(NOT pybind11_FOUND)

@@ -29,7 +29,7 @@ import time
 from . import manifest as _manifest
 
 # Exit codes, as the CLI's (docs/cli.md).
-EXIT_USAGE, EXIT_BAD_INPUT, EXIT_OUTPUT, EXIT_INTERRUPTED = 2, 3, 7, 130
+EXIT_USAGE, EXIT_OUTPUT, EXIT_INTERRUPTED = 2, 7, 130
 
 
 class BatchError(Exception):

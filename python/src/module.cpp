@@ -46,26 +46,6 @@ struct ErrorTypes {
 };
 ErrorTypes g_errors;
 
-const char* kind_name(ErrorKind k) {
-  switch (k) {
-    case ErrorKind::kUsage:
-      return "usage";
-    case ErrorKind::kBadInput:
-      return "bad_input";
-    case ErrorKind::kEmptyCloud:
-      return "empty_cloud";
-    case ErrorKind::kNoPlane:
-      return "no_plane";
-    case ErrorKind::kNoObject:
-      return "no_object";
-    case ErrorKind::kOutput:
-      return "output";
-    case ErrorKind::kNoPregrasp:
-      return "no_pregrasp";
-  }
-  return "internal";
-}
-
 /// A CLI11 parse error (an unknown option, a value out of range) as the CLI reports it.
 [[noreturn]] void throw_usage(const CLI::Error& e) { throw Error(ErrorKind::kUsage, e.what()); }
 
@@ -86,7 +66,6 @@ void parse_args(CLI::App& app, std::vector<std::string> args) {
 class PlannerCore {
  public:
   explicit PlannerCore(const std::vector<std::string>& args) {
-    app_.allow_extras(false);
     add_plan_command(app_, o_);
     std::vector<std::string> all = {"plan", "<arrays>"};
     all.insert(all.end(), args.begin(), args.end());
@@ -103,7 +82,6 @@ class PlannerCore {
   /// The options in force, as `graspga plan --print-config` prints them.
   std::string describe() const { return describe_options(*o_.command); }
   const HandModel& hand() const { return *hand_; }
-  int seed() const { return static_cast<int>(o_.params.search.seed); }
 
   /// Perception options for one input: a file (`path`) or arrays (`path` empty).
   PerceptionOptions perception_for(const std::string& path, const std::string& intrinsics_path,
@@ -329,19 +307,26 @@ PYBIND11_MODULE(_graspga, m) {
   base.attr("kind") = "internal";
   base.attr("exit_code") = 1;
   m.attr("Error") = base;
-  const std::pair<ErrorKind, const char*> kinds[] = {
-      {ErrorKind::kUsage, "UsageError"},           {ErrorKind::kBadInput, "BadInputError"},
-      {ErrorKind::kEmptyCloud, "EmptyCloudError"}, {ErrorKind::kNoPlane, "NoPlaneError"},
-      {ErrorKind::kNoObject, "NoObjectError"},     {ErrorKind::kOutput, "OutputError"},
-      {ErrorKind::kNoPregrasp, "NoPregraspError"}};
-  for (const auto& [kind, name] : kinds) {
+  // One row a kind: its class and its `kind` name.
+  const struct {
+    ErrorKind kind;
+    const char* name;
+    const char* kind_name;
+  } kinds[] = {{ErrorKind::kUsage, "UsageError", "usage"},
+               {ErrorKind::kBadInput, "BadInputError", "bad_input"},
+               {ErrorKind::kEmptyCloud, "EmptyCloudError", "empty_cloud"},
+               {ErrorKind::kNoPlane, "NoPlaneError", "no_plane"},
+               {ErrorKind::kNoObject, "NoObjectError", "no_object"},
+               {ErrorKind::kOutput, "OutputError", "output"},
+               {ErrorKind::kNoPregrasp, "NoPregraspError", "no_pregrasp"}};
+  for (const auto& [kind, name, kind_name] : kinds) {
     PyObject* bases = kind == ErrorKind::kUsage || kind == ErrorKind::kBadInput
                           ? PyTuple_Pack(2, g_errors.base, PyExc_ValueError)
                           : PyTuple_Pack(1, g_errors.base);
     PyObject* t = PyErr_NewException((std::string("graspga.") + name).c_str(), bases, nullptr);
     Py_DECREF(bases);
     py::handle h(t);
-    h.attr("kind") = kind_name(kind);
+    h.attr("kind") = kind_name;
     h.attr("exit_code") = exit_code(kind);
     m.attr(name) = h;
     g_errors.kinds[static_cast<int>(kind)] = t;
@@ -487,9 +472,4 @@ PYBIND11_MODULE(_graspga, m) {
         return a;
       },
       py::arg("path"));
-  m.def("hand_dof_names", [](const std::string& hand) {
-    std::vector<std::string> names;
-    for (const auto& d : load_hand(find_hand(hand)).dofs) names.push_back(d.name);
-    return names;
-  });
 }
