@@ -178,13 +178,18 @@ class ResultsFile:
 def _describe(rec):
     if rec["status"] == "error":
         return "error ({})".format(rec["error"]["kind"])
-    grasps = rec.get("result", {}).get("pregrasps", [])
-    if not grasps:
-        return rec["status"]
-    best = grasps[0]
-    closed = best["closed_grasp"]
-    return "{}  Q {:.1f} mm  {}".format(rec["status"], best["q_mm"], "eps {:.3f}".format(closed["epsilon"])
-                                        if closed["force_closure"] else "no force closure")
+    result = rec.get("result", {})
+    grasps = result.get("pregrasps", [])
+    text = rec["status"]
+    if grasps:
+        closed = grasps[0]["closed_grasp"]
+        text += "  Q {:.1f} mm  {}".format(grasps[0]["q_mm"], "eps {:.3f}".format(closed["epsilon"])
+                                           if closed["force_closure"] else "no force closure")
+    warnings = result.get("warnings", [])
+    if warnings:  # the plan's doubts, as the CLI prints them: here the first, the rest in the line
+        text += "  warning: {}{}".format(warnings[0], " (+{} more)".format(len(warnings) - 1)
+                                         if len(warnings) > 1 else "")
+    return text
 
 
 class Progress:
@@ -217,11 +222,15 @@ def summary(records, wall_s, workers):
         n, wall_s, 60 * n / wall_s if wall_s > 0 else 0, workers,
         ", ".join("{} {}".format(v, k) for k, v in sorted(by.items())))]
     if n:
+        doubted = sum(1 for r in records if r.get("result", {}).get("warnings"))
+        lines.append("median plan {:.2f} s; {} scene(s) with warnings (in their lines)".format(
+            statistics.median(seconds), doubted))
+    written = sorted(r["written_at"] for r in records if "written_at" in r)
+    if len(written) > 2 * workers:  # the steady state, start-up and the last scenes left out
         median = statistics.median(seconds)
-        overhead = max(0.0, wall_s * workers / n - statistics.mean(seconds))
-        lines.append("median plan {:.2f} s; batch overhead {:.3f} s a scene ({:.1f}% of the median plan: "
-                     "start-up, scheduling, transfer, writing, idle workers at the end)".format(
-                         median, overhead, 100 * overhead / median if median > 0 else 0))
+        overhead = max(0.0, (written[-1] - written[0]) * workers / (len(written) - 1) - statistics.mean(seconds))
+        lines[-1] += "; batch overhead {:.3f} s a scene ({:.1f}% of the median plan: scheduling, transfer, " \
+                     "writing, idle workers)".format(overhead, 100 * overhead / median if median > 0 else 0)
     return lines
 
 
