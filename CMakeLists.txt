@@ -31,7 +31,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Only the PCL components the code uses: fewer headers, less to link.
-find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation features surface)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation features surface registration)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -35,6 +35,19 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                   "beside the source tree when present");
   cmd->add_option("--poses", b.poses, "object poses (yaw) per object")->capture_default_str()->check(CLI::Range(1, 50));
   cmd->add_option("--views", b.views, "camera views per pose")->capture_default_str()->check(CLI::Range(1, 50));
+  cmd->add_option("--views-per-scene", b.views_per_scene,
+                  "views fused into each scene's model: 1 (a single view), or 2-8 cameras around the table (even "
+                  "azimuths, the scene's elevation +-5 deg) whose given poses carry a wrist camera's hand-eye "
+                  "calibration error (--pose-noise-mm, --pose-noise-deg, the same in every view of a scene) and the "
+                  "arm's own (0.5 mm, 0.1 deg per view), refined and fused")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8));
+  cmd->add_option("--pose-noise-mm", o.pose_noise_mm, "multi-view: sigma of the hand-eye calibration's translation error per axis, mm")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--pose-noise-deg", o.pose_noise_deg, "multi-view: sigma of its rotation error about each axis, degrees")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   // The planner's options, less those each configuration sets (objective, ranking) and the
   // one grasp judged per plan.
   CliBinder binder(*cmd, {"objective", "rank-by", "top"});
@@ -59,6 +72,8 @@ int run_evaluate(EvaluateOptions& o) {
   BenchmarkParams& b = o.benchmark;
   if (b.ycb_dir.empty()) b.ycb_dir = std::string(GRASPGA_SOURCE_DIR) + "/../shared/data/ycb";
   b.seed = o.params.search.seed;
+  b.multi_view.calibration_m = o.pose_noise_mm / 1000.0;
+  b.multi_view.calibration_deg = o.pose_noise_deg;
   b.mesh = parse_mesh_method(o.mesh);
   o.params.search.threads = o.params.search.thread_count();
   std::vector<BenchmarkConfig> configs;
@@ -87,7 +102,8 @@ int run_evaluate(EvaluateOptions& o) {
       [&](const BenchmarkRow& r) {
         csv << csv_line(r) << std::flush;
         if (!o.quiet)
-          std::cout << r.hand << " " << r.config << " " << r.object << " pose " << r.pose << " view " << r.view << ": "
+          std::cout << r.hand << " " << r.config << " " << r.object << " pose " << r.pose << " view " << r.view
+                    << (r.fused_views > 1 ? " (" + std::to_string(r.fused_views) + " views fused)" : std::string()) << ": "
                     << r.verdict() << " (Q " << std::fixed << std::setprecision(1) << r.q_mm << " mm, eps "
                     << std::setprecision(3) << r.gt_epsilon << ", " << std::setprecision(0) << r.plan_ms << " ms)\n";
       },

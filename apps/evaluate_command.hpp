@@ -21,6 +21,7 @@ struct EvaluateOptions {
   std::string out = "out/evaluate";
   bool quiet = false;
   bool pictures = false;
+  double pose_noise_mm = 2.0, pose_noise_deg = 0.5;  ///< multi-view: the given poses' error (sigma per axis)
 };
 
 void add_evaluate_command(CLI::App& app, EvaluateOptions& o);

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   std::string out;
   std::vector<std::string> objects{"glass", "saucer", "toothpaste", "bottle"};
   std::vector<std::string> meshes;
-  int views = 1;
+  int views = 1, views_per_scene = 1;
   std::uint64_t seed = 1;
   bool no_pcd = false, mixed = false;
   double distance = 0.8, elevation = 45.0;
@@ -30,6 +30,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--views", views, "camera views per object (azimuth and elevation vary with the seed)")
       ->check(CLI::Range(1, 1000));
+  app.add_option("--views-per-scene", views_per_scene,
+                 "also write each object as one scene seen by this many cameras around the table (2-8): "
+                 "OUT/NAME_mvN/view_K/ with pose.yaml (the given pose, with a calibration error) and "
+                 "OUT/NAME_mvN/trajectory.txt (TUM format)")
+      ->check(CLI::Range(1, 8));
   app.add_option("--seed", seed, "random seed (noise, view jitter)");
   app.add_option("--distance", distance, "camera distance to the object, metres")->capture_default_str();
   app.add_option("--elevation", elevation, "camera elevation above the table, degrees")->capture_default_str();
@@ -47,16 +52,31 @@ int main(int argc, char** argv) {
       scenegen::write_scene(dir.str(), spec, r, !no_pcd);
       std::cout << "wrote " << dir.str() << "\n";
     };
+    auto multi = [&](const auto& names, const std::string& tag) {
+      if (views_per_scene < 2) return;
+      const auto vp = scenegen::sample_view(seed, 0, distance, elevation);
+      const auto spec = scenegen::make_tabletop_scene(names, vp, scenegen::scene_seed(seed, 0));
+      scenegen::MultiViewParams mv;
+      mv.views = views_per_scene;
+      mv.distance_m = distance;
+      mv.elevation_deg = elevation;
+      const std::string dir = out + "/" + tag + "_mv" + std::to_string(views_per_scene);
+      scenegen::write_multi_view_scene(dir, spec, scenegen::multi_view_poses(spec, mv, seed), !no_pcd);
+      std::cout << "wrote " << dir << " (" << views_per_scene << " views)\n";
+    };
     for (const auto& path : meshes) {
       const std::filesystem::path p(path);
       const std::string dir = p.parent_path().filename().string();
       const std::string tag = dir.empty() || dir == "." ? p.stem().string() : dir + "_" + p.stem().string();
       const std::vector<std::pair<std::string, TriangleMesh>> object{{tag, load_mesh(path)}};
       for (int v = 0; v < views; ++v) one(object, tag, v);
+      multi(object, tag);
     }
     if (meshes.empty())
       for (const auto& name : objects)
         for (int v = 0; v < views; ++v) one(std::vector<std::string>{name}, name, v);
+    if (meshes.empty())
+      for (const auto& name : objects) multi(std::vector<std::string>{name}, name);
     if (mixed)
       for (int v = 0; v < views; ++v) one(scenegen::sample_object_names(), "mixed", v);
   } catch (const Error& e) {

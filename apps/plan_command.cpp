@@ -111,7 +111,7 @@ struct PlanRun {
 constexpr double kObservedWithinM = 0.01;
 
 json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGrasp& c, std::size_t rank,
-                double friction) {
+                double friction, const Eigen::Isometry3d* X_WF) {
   const Eigen::Isometry3d X_CO = model.X_CO.cast<double>();
   std::vector<Eigen::Vector3d> contact_points;
   for (const auto& gc : c.closed.contacts) contact_points.push_back(gc.p_O);
@@ -142,7 +142,7 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
                         {"delta_mm", p.contact_delta_mm[i]}});
   json amps = json::array();
   for (int e = 0; e < p.amplitudes.size(); ++e) amps.push_back(p.amplitudes[e]);
-  return {{"rank", rank},
+  json g = {{"rank", rank},
           {"q_mm", p.q_mm},
           {"collision_free", true},  // select_pregrasps reports only what FCL passed
           {"pose_camera", pose_json(X_CO * p.X_OB)},
@@ -178,6 +178,12 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
             {"contacts_on_observed", static_cast<int>(to_seen.size()) - on_inferred},
             {"contacts_on_inferred", on_inferred},
             {"farthest_contact_from_observed_m", to_seen.empty() ? json(nullptr) : json(farthest)}}}};
+  if (X_WF) {  // several views with their poses: the same poses in their world too
+    g["pose_world"] = pose_json(*X_WF * X_CO * p.X_OB);
+    g["execution"]["start_pose_world"] = pose_json(*X_WF * X_CO * c.start.X_OB);
+    g["closed_grasp"]["pose_world"] = pose_json(*X_WF * X_CO * c.closed.X_OB);
+  }
+  return g;
 }
 
 /// grasps.json (docs/formats.md), less its timings.
@@ -191,13 +197,17 @@ json grasps_json(const PlanRun& run) {
   j["schema"] = "graspga.grasps/1";
   j["units"] = "metres and radians; Q and per-contact terms in millimetres (the paper's convention)";
   j["frames"] = {
-      {"camera", run.model.has_table ? "camera optical frame C (x right, y down, z forward)"
-                                     : "the input's own frame C (the mesh's or the cloud's)"},
+      {"camera", !run.perceived.views.empty()
+                     ? "the first view's camera optical frame C (x right, y down, z forward); *_world: the same in "
+                       "the views' world W (X_WF in input.multi_view)"
+                 : run.model.has_table ? "camera optical frame C (x right, y down, z forward)"
+                                       : "the input's own frame C (the mesh's or the cloud's)"},
       {"object", run.model.has_table
                      ? "object frame O: origin at the base centre on the table, z up along the table normal"
                      : "object frame O: C's axes, origin at the bottom centre of the object's box (no table)"},
       {"hand", "the pose given is that of the hand's URDF base link"}};
   j["input"] = {{"path", spec.path}, {"intrinsics", spec.intrinsics_path}, {"points", input.cloud.size()}};
+  if (!run.perceived.views.empty()) j["input"]["multi_view"] = views_json(run.perceived);
   j["hand"] = {
       {"name", hand.name},        {"sidecar", hand.sidecar_path},           {"urdf", hand.urdf_path},
       {"dofs", hand.dof_count()}, {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
@@ -232,7 +242,8 @@ json grasps_json(const PlanRun& run) {
                        {"target_cut_by", target.cut_by}};
   j["pregrasps"] = json::array();
   for (std::size_t rank = 0; rank < r.grasps.size(); ++rank)
-    j["pregrasps"].push_back(grasp_json(hand, run.model, r.grasps[rank], rank, run.params.problem.friction));
+    j["pregrasps"].push_back(grasp_json(hand, run.model, r.grasps[rank], rank, run.params.problem.friction,
+                                        run.perceived.views.empty() ? nullptr : &run.perceived.X_WF));
   j["verification"] = {{"candidates_examined", r.selection.candidates},
                        {"rejected_by_fcl", r.selection.rejected_by_fcl},
                        {"rejected_by_max_q", r.selection.rejected_by_q},
@@ -524,9 +535,9 @@ int run_plan(PlanOptions& o) {
   HandModel hand = load_hand(hand_path);  // a bad hand fails before any work
   // The output folder too: writable, and nothing there that graspga did not write.
   std::vector<std::string> names = plan_outputs();
-  OutputFolder out(o.out, names, input_files(po.input, {o.config, hand_path, hand.urdf_path}));
+  OutputFolder out(o.out, names, input_files(po, {o.config, hand_path, hand.urdf_path}));
   const auto t0 = Clock::now();
-  Perceived perceived = perceive(po.input, po.seg, po.selector());
+  Perceived perceived = perceive_options(po);
   print_perception(perceived, o.quiet);
   if (perceived.target < 0) {  // nothing to plan on: the segmentation is what the user needs to see
     std::vector<ObjectModel> models;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -18,9 +19,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
-  cmd.add_option("INPUT", o.input.path,
-                 "PCD or PLY cloud, or a depth image (.png/.tif 16-bit, .tif/.exr 32-bit float metres)")
+  cmd.add_option("INPUT", o.inputs,
+                 "PCD or PLY cloud, or a depth image (.png/.tif 16-bit, .tif/.exr 32-bit float metres); several: "
+                 "views of one scene, fused in the first one's camera frame (docs/multiview.md)")
       ->required();
+  cmd.add_option("--poses", o.poses,
+                 "with several views: their camera poses X_WC, a TUM RGB-D trajectory ('timestamp tx ty tz qx qy qz "
+                 "qw') or one file per view (4 x 4 matrix text, or YAML with X_WC or position/orientation); default: "
+                 "pose.yaml beside each depth image, or each PCD's VIEWPOINT")
+      ->delimiter(',');
+  cmd.add_flag("!--no-refine", o.fusion.refine,
+               "with several views: use the poses as given (no ICP refinement of views 2.. against the first)");
   cmd.add_option("--intrinsics", o.input.intrinsics_path,
                  "camera intrinsics: ROS camera_info YAML or OpenCV calibration YAML (default for a depth image: "
                  "camera_info.yaml beside it, if present)");
@@ -112,6 +121,12 @@ void PerceptionOptions::finalize() {
     K.cy = cy;
     input.intrinsics = K;
   }
+  if (!inputs.empty()) input.path = inputs[0];
+  if (inputs.size() > 1 && !input.rgb_path.empty())
+    throw Error(ErrorKind::kUsage, "--rgb names one colour image: with several views put rgb.png beside each depth image");
+  if (inputs.size() < 2 && !poses.empty())
+    throw Error(ErrorKind::kUsage, "--poses is for several views of one scene (one input given)");
+  intrinsics_given = input.intrinsics_path;
   input = with_companion_files(input);
   if (!crop.empty()) {
     seg.preprocess.crop_min_m = Eigen::Vector3f(crop[0], crop[1], crop[2]);
@@ -143,6 +158,51 @@ void PerceptionOptions::finalize() {
   check_option("--max-height", cl.max_height_m, 0, 100);
   recon.completion = parse_completion_method(completion);
   recon.mesh = parse_mesh_method(mesh);
+}
+
+std::vector<InputSpec> PerceptionOptions::view_specs() const {
+  std::vector<InputSpec> out{input};
+  for (std::size_t k = 1; k < inputs.size(); ++k) {
+    InputSpec s = input;
+    s.path = inputs[k];
+    s.rgb_path.clear();
+    s.intrinsics_path = intrinsics_given;  // else each view's camera_info.yaml
+    out.push_back(with_companion_files(s));
+  }
+  return out;
+}
+
+nlohmann::json views_json(const Perceived& perceived) {
+  auto m4 = [](const Eigen::Isometry3d& X) {
+    json m = json::array();
+    for (int i = 0; i < 4; ++i) m.push_back(json::array({X(i, 0), X(i, 1), X(i, 2), X(i, 3)}));
+    return m;
+  };
+  json views = json::array();
+  for (const auto& v : perceived.views)
+    views.push_back({{"path", v.name},
+                     {"points", v.points},
+                     {"X_WC", m4(v.X_WC)},
+                     {"X_FC", m4(v.X_FC)},
+                     {"overlap", v.overlap},
+                     {"refined", v.refined},
+                     {"constrained_directions", v.constrained_directions},
+                     {"free_space_conflicts_before", v.conflicts_before},
+                     {"free_space_conflicts_after", v.conflicts_after},
+                     {"correction_mm", v.correction_mm},
+                     {"correction_deg", v.correction_deg},
+                     {"residual_before_mm", v.residual_before_mm},
+                     {"residual_mm", v.residual_mm},
+                     {"note", v.note}});
+  return {{"frame", "F: the first view's camera frame; X_WF is its pose in the poses' world"},
+          {"X_WF", m4(perceived.X_WF)},
+          {"fusion_ms", perceived.fusion_ms},
+          {"views", views}};
+}
+
+Perceived perceive_options(const PerceptionOptions& po) {
+  if (!po.multi_view()) return perceive(po.input, po.seg, po.selector());
+  return perceive_views(po.view_specs(), po.poses, po.fusion, po.seg, po.selector());
 }
 
 TargetSelector PerceptionOptions::selector() const {
@@ -183,6 +243,12 @@ std::vector<std::string> input_files(const InputSpec& in, std::vector<std::strin
   return extra;
 }
 
+std::vector<std::string> input_files(const PerceptionOptions& po, std::vector<std::string> extra) {
+  for (const auto& s : po.view_specs()) extra = input_files(s, extra);
+  extra.insert(extra.end(), po.poses.begin(), po.poses.end());
+  return extra;
+}
+
 namespace {
 
 json vec(const Eigen::Vector3f& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -211,6 +277,7 @@ json segments_json(const PerceptionOptions& po, const Perceived& perceived, cons
                 {"organized", input.cloud.organized()},
                 {"width", input.cloud.width},
                 {"height", input.cloud.height}};
+  if (!perceived.views.empty()) j["input"]["multi_view"] = views_json(perceived);
   if (input.intrinsics)
     j["input"]["intrinsics"] = {{"fx", input.intrinsics->fx},
                                 {"fy", input.intrinsics->fy},
@@ -339,6 +406,22 @@ RgbImage render_view(const Perceived& perceived, const ObjectModel& model, const
 }
 
 void print_perception(const Perceived& perceived, bool quiet) {
+  if (!quiet && !perceived.views.empty()) {
+    std::cout << perceived.views.size() << " views fused in the first one's camera frame ("
+              << static_cast<int>(perceived.fusion_ms) << " ms):\n";
+    for (std::size_t k = 0; k < perceived.views.size(); ++k) {
+      const ViewReport& v = perceived.views[k];
+      std::cout << "  view " << k << " " << v.name << ": " << v.points << " points";
+      if (k > 0)
+        std::cout << std::fixed << std::setprecision(1) << ", overlap " << 100 * v.overlap << "%, "
+                  << (v.refined ? "refined by " + std::to_string(v.correction_mm).substr(0, 4) + " mm " +
+                                      std::to_string(v.correction_deg).substr(0, 4) + " deg"
+                                : std::string("pose as given"))
+                  << ", residual " << v.residual_mm << " mm (given pose " << v.residual_before_mm << " mm)"
+                  << std::defaultfloat;
+      std::cout << "\n";
+    }
+  }
   if (!quiet) std::cout << perceived.scene.plane_report << "\n";
   for (const auto& w : perceived.warnings) std::cerr << "warning: " << w << "\n";
 }
@@ -353,9 +436,9 @@ int run_segment(SegmentOptions& opt) {
   PerceptionOptions po = opt.perception;
   po.finalize();
   // Checked before any work: writable, and nothing there that graspga did not write.
-  OutputFolder out(opt.out, segmentation_outputs(), input_files(po.input, {opt.config}));
+  OutputFolder out(opt.out, segmentation_outputs(), input_files(po, {opt.config}));
   const auto t0 = Clock::now();
-  const Perceived perceived = perceive(po.input, po.seg, po.selector());
+  const Perceived perceived = perceive_options(po);
   const Scene& scene = perceived.scene;
   const int target = perceived.target;
   const auto t2 = Clock::now();

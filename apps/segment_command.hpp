@@ -15,7 +15,12 @@ namespace graspga::app {
 
 /// Options shared by every command that reads sensor input and segments it.
 struct PerceptionOptions {
-  InputSpec input;
+  InputSpec input;  ///< the (first) input
+  /// As given on the command line: one input, or several views of one scene.
+  std::vector<std::string> inputs;
+  std::vector<std::string> poses;  ///< --poses: a TUM trajectory, or a pose file per view
+  FusionParams fusion;
+  std::string intrinsics_given;  ///< --intrinsics as given (finalize()): applies to every view
   double fx = 0, fy = 0, cx = 0, cy = 0;
   SegmentationParams seg;
   ReconstructionParams recon;
@@ -27,7 +32,18 @@ struct PerceptionOptions {
   /// Applies the parsed strings and vectors to the params structs. @throws Error(kUsage).
   void finalize();
   TargetSelector selector() const;
+  /// Several views given (finalize() applied).
+  bool multi_view() const { return inputs.size() > 1; }
+  /// The views as inputs (each with its companion files), the first being `input`.
+  std::vector<InputSpec> view_specs() const;
 };
+
+/// Several views (perceived.views): one entry each with its pose as given (X_WC) and as used
+/// (X_FC, F = the first view's camera frame), the registration's correction and residuals.
+nlohmann::json views_json(const Perceived& perceived);
+
+/// The input perceived: one input (perceive()) or several views fused (perceive_views()).
+Perceived perceive_options(const PerceptionOptions& po);
 
 void add_perception_options(CLI::App& cmd, PerceptionOptions& o);
 
@@ -55,6 +71,8 @@ const std::vector<std::string>& segmentation_outputs();
 /// The files a command reads (its `--out` never writes over them): the input, the
 /// intrinsics and colour image, and `extra` (--config, --hand).
 std::vector<std::string> input_files(const InputSpec& in, std::vector<std::string> extra);
+/// Every view's files and the pose files too.
+std::vector<std::string> input_files(const PerceptionOptions& po, std::vector<std::string> extra);
 /// A picture of the scene and `meshes` from a virtual camera (scene_view.hpp): from the
 /// sensor's side when the input's origin is a sensor, else from above the model.
 RgbImage render_view(const Perceived& perceived, const ObjectModel& model, const std::vector<ViewMesh>& meshes);

@@ -8,6 +8,7 @@ add_library(graspga_perception
   src/segmentation.cpp
   src/input.cpp
   src/perceive.cpp
+  src/multiview.cpp
   src/free_space.cpp
   src/scene_view.cpp
   src/overlay.cpp
@@ -43,3 +44,6 @@ add_custom_command(
   DEPENDS ${_three} ${_orbit} ${_page}/view.html ${_page}/view.js ${CMAKE_CURRENT_SOURCE_DIR}/embed_page.cmake
   COMMENT "Embedding three.js and the view.html page"
   VERBATIM)
+# GCC 12 warns inside Eigen's umeyama (PCL's ICP) about a 3-vector loaded as a packet: a known
+# false positive of -Warray-bounds on Eigen 3.4.
+set_source_files_properties(src/multiview.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

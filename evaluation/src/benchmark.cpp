@@ -11,6 +11,7 @@
 #include "graspga/evaluation/ground_truth.hpp"
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/io.hpp"
+#include "graspga/perception/multiview.hpp"
 #include "graspga/perception/scene_page.hpp"
 #include "graspga/perception/scene_view.hpp"
 #include "graspga/perception/segmentation.hpp"
@@ -129,6 +130,7 @@ struct JudgedScene {
   TriangleMesh truth;       ///< in O
   Eigen::Vector4d table_O;  ///< the true table in O
   double observed_p50_mm = 0, model_p90_mm = 0;
+  double pose_error_mm = 0, pose_error_deg = 0;  ///< multi-view: the worst fused view's, after refinement
 };
 
 JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pose, int view, const BenchmarkParams& bp,
@@ -137,18 +139,52 @@ JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pos
   scenegen::ViewParams vp = scenegen::sample_view(bp.seed + static_cast<std::uint64_t>(pose), view + 1);
   vp.object_yaw_deg = 360.0 * pose / bp.poses + 10.0;
   const std::uint64_t scene_seed = scenegen::scene_seed(bp.seed + static_cast<std::uint64_t>(pose), view);
-  const auto spec = scenegen::make_tabletop_scene({{obj, mesh}}, vp, scene_seed);
-  const auto render = scenegen::render(spec);
-  const Cloud cloud = depth_to_cloud(render.depth, spec.K);
-  const auto t_seg = Clock::now();
-  try {
-    const Scene scene = segment_scene(cloud, {});
-    const FreeSpace free_space = FreeSpace::from_input(cloud, spec.K);
-    s.model = build_object_model(scene.objects.at(choose_target(scene, cloud, {})), scene.plane, recon, &free_space);
-  } catch (const Error&) {
-    s.segmented = false;
+  auto spec = scenegen::make_tabletop_scene({{obj, mesh}}, vp, scene_seed);
+  if (bp.views_per_scene > 1) {  // several cameras around the table, fused
+    scenegen::MultiViewParams mv = bp.multi_view;
+    mv.views = bp.views_per_scene;
+    mv.elevation_deg = vp.elevation_deg;
+    const scenegen::MultiViewPoses poses = scenegen::multi_view_poses(spec, mv, scene_seed);
+    std::vector<LoadedInput> views;
+    std::vector<std::string> names;
+    for (int k = 0; k < mv.views; ++k) {
+      scenegen::SceneSpec v = spec;
+      v.X_WC = poses.X_WC_true[static_cast<std::size_t>(k)];
+      v.seed = scenegen::scene_seed(scene_seed, k);
+      views.push_back(make_depth_input(scenegen::render(v).depth, v.K));
+      names.push_back("view " + std::to_string(k));
+    }
+    spec.X_WC = poses.X_WC_true[0];  // the output frame: the first view's camera
+    const auto t_seg = Clock::now();
+    try {
+      FusedInput fused = fuse_views(std::move(views), poses.X_WC_given, names, FusionParams{});
+      Scene scene = segment_scene(fused.input.cloud, {});
+      for (auto& o : scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);
+      s.model = build_object_model(scene.objects.at(choose_target(scene, fused.input.cloud, {})), scene.plane, recon,
+                                   &fused.free_space);
+      for (std::size_t k = 1; k < fused.views.size(); ++k) {
+        const Eigen::Isometry3d truth = poses.X_WC_true[0].cast<double>().inverse() * poses.X_WC_true[k].cast<double>();
+        const Eigen::Isometry3d err = truth.inverse() * fused.views[k].X_FC;
+        s.pose_error_mm = std::max(s.pose_error_mm, 1000.0 * err.translation().norm());
+        s.pose_error_deg = std::max(s.pose_error_deg, Eigen::AngleAxisd(err.linear()).angle() * 180.0 / M_PI);
+      }
+    } catch (const Error&) {
+      s.segmented = false;
+    }
+    s.segment_ms = ms_since(t_seg);
+  } else {
+    const auto render = scenegen::render(spec);
+    const Cloud cloud = depth_to_cloud(render.depth, spec.K);
+    const auto t_seg = Clock::now();
+    try {
+      const Scene scene = segment_scene(cloud, {});
+      const FreeSpace free_space = FreeSpace::from_input(cloud, spec.K);
+      s.model = build_object_model(scene.objects.at(choose_target(scene, cloud, {})), scene.plane, recon, &free_space);
+    } catch (const Error&) {
+      s.segmented = false;
+    }
+    s.segment_ms = ms_since(t_seg);
   }
-  s.segment_ms = ms_since(t_seg);
   const Eigen::Isometry3f X_OC = s.segmented ? s.model.X_CO.inverse() : Eigen::Isometry3f::Identity();
   s.truth = spec.objects[0].mesh_O;
   s.truth.transform(X_OC * spec.X_WC.inverse() * spec.objects[0].X_WO);
@@ -201,7 +237,7 @@ std::string csv_header(const BenchmarkRow*) {
   return "hand,config,object,pose,view,planned,q_mm,potential_epsilon,model_force_closure,model_epsilon,model_contacts,"
          "gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts,observed_to_truth_p50_mm,model_to_truth_"
          "p90_mm,"
-         "standoff_mm,standoff_clear,gt_collision,plan_ms\n";
+         "standoff_mm,standoff_clear,gt_collision,plan_ms,fused_views,pose_error_mm,pose_error_deg\n";
 }
 
 std::string csv_line(const BenchmarkRow& r) {
@@ -210,7 +246,8 @@ std::string csv_line(const BenchmarkRow& r) {
     << r.q_mm << ',' << r.potential_epsilon << ',' << r.model_force_closure << ',' << r.model_epsilon << ','
     << r.model_contacts << ',' << r.gt_pregrasp_collision_free << ',' << r.gt_force_closure << ',' << r.gt_epsilon
     << ',' << r.gt_contacts << ',' << r.observed_to_truth_p50_mm << ',' << r.model_to_truth_p90_mm << ','
-    << r.standoff_mm << ',' << r.standoff_clear << ',' << r.gt_collision << ',' << r.plan_ms << '\n';
+    << r.standoff_mm << ',' << r.standoff_clear << ',' << r.gt_collision << ',' << r.plan_ms << ',' << r.fused_views
+    << ',' << r.pose_error_mm << ',' << r.pose_error_deg << '\n';
   return s.str();
 }
 
@@ -271,6 +308,9 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
             row.view = view;
             row.observed_to_truth_p50_mm = scene.observed_p50_mm;
             row.model_to_truth_p90_mm = scene.model_p90_mm;
+            row.fused_views = bp.views_per_scene;
+            row.pose_error_mm = scene.pose_error_mm;
+            row.pose_error_deg = scene.pose_error_deg;
             GroundTruthVerdict v;
             if (scene.segmented) {
               ObjectGeometry geometry = planned_on;

@@ -9,8 +9,10 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/random.hpp"
 #include "graspga/perception/io.hpp"
 
 namespace graspga::scenegen {
@@ -290,6 +292,71 @@ Rendering render(const SceneSpec& spec) {
   for (std::size_t i = 0; i < r.labels.size(); ++i)
     if (!(r.depth.depth_m[i] > 0)) r.labels[i] = 0;  // ground truth only where the sensor saw something
   return r;
+}
+
+MultiViewPoses multi_view_poses(const SceneSpec& spec, const MultiViewParams& p, std::uint64_t seed) {
+  if (p.views < 1) throw Error(ErrorKind::kUsage, "a multi-view scene needs at least one view");
+  float top = 0;
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  for (const auto& o : spec.objects) {
+    for (const auto& v : o.mesh_O.vertices) top = std::max(top, (o.X_WO * v).z());
+    centre += o.X_WO.translation();
+  }
+  if (!spec.objects.empty()) centre /= static_cast<float>(spec.objects.size());
+  const Eigen::Vector3f target(centre.x(), centre.y(), 0.5f * top);
+  Rng rng(seed * 7919 + 17);
+  MultiViewPoses out;
+  for (int k = 0; k < p.views; ++k) {
+    const double el = (p.elevation_deg + (k ? p.elevation_jitter_deg * (2 * uniform01(rng) - 1) : 0.0)) * M_PI / 180;
+    const double az =
+        (360.0 * k / p.views + (k ? p.azimuth_jitter_deg * (2 * uniform01(rng) - 1) : 0.0)) * M_PI / 180;
+    const Eigen::Vector3f eye =
+        target + static_cast<float>(p.distance_m) * Eigen::Vector3f(static_cast<float>(-std::cos(el) * std::cos(az)),
+                                                                    static_cast<float>(-std::cos(el) * std::sin(az)),
+                                                                    static_cast<float>(std::sin(el)));
+    out.X_WC_true.push_back(look_at(eye, target));
+    out.X_WC_given.push_back(out.X_WC_true.back().cast<double>());
+  }
+  auto draw = [&rng](double sigma_m, double sigma_deg) {
+    const Eigen::Vector3d dt(normal(rng), normal(rng), normal(rng));
+    const Eigen::Vector3d dr(normal(rng), normal(rng), normal(rng));
+    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+    if (dr.norm() > 0) D.linear() = Eigen::AngleAxisd(dr.norm() * sigma_deg * M_PI / 180, dr.normalized()).toRotationMatrix();
+    D.translation() = sigma_m * dt;
+    return D;
+  };
+  const Eigen::Isometry3d calibration = draw(p.calibration_m, p.calibration_deg);
+  for (auto& X : out.X_WC_given) {
+    X = X * calibration * draw(p.per_view_m, p.per_view_deg);
+  }
+  return out;
+}
+
+void write_multi_view_scene(const std::string& dir, const SceneSpec& spec, const MultiViewPoses& poses,
+                            bool with_pcd) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream traj;
+  traj << "# timestamp tx ty tz qx qy qz qw: the given camera poses X_WC (TUM RGB-D format)\n";
+  traj.precision(9);
+  for (std::size_t k = 0; k < poses.X_WC_true.size(); ++k) {
+    SceneSpec v = spec;
+    v.X_WC = poses.X_WC_true[k];
+    v.seed = scene_seed(spec.seed, static_cast<int>(k));
+    const std::string sub = dir + "/view_" + std::to_string(k);
+    write_scene(sub, v, render(v), with_pcd);
+    const Eigen::Isometry3d& X = poses.X_WC_given[k];
+    std::ostringstream y;
+    y.precision(9);
+    y << "# the camera pose given with this view (camera optical frame in the world W, metres);\n"
+      << "# scene.json's X_WC is the true one\nX_WC:\n";
+    for (int i = 0; i < 4; ++i)
+      y << "  - [" << X(i, 0) << ", " << X(i, 1) << ", " << X(i, 2) << ", " << X(i, 3) << "]\n";
+    write_file_atomically(sub + "/pose.yaml", y.str());
+    const Eigen::Quaterniond q(X.linear());
+    traj << k << " " << X.translation().x() << " " << X.translation().y() << " " << X.translation().z() << " "
+         << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
+  }
+  write_file_atomically(dir + "/trajectory.txt", traj.str());
 }
 
 void write_scene(const std::string& dir, const SceneSpec& spec, const Rendering& r, bool with_pcd) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace graspga {
 
@@ -69,11 +71,34 @@ FreeSpace FreeSpace::from_input(const Cloud& cloud, const std::optional<CameraIn
   return f;
 }
 
+FreeSpace FreeSpace::combine(std::vector<FreeSpace> views, const std::vector<Eigen::Isometry3f>& X_CF) {
+  FreeSpace f;
+  if (views.size() != X_CF.size()) throw std::invalid_argument("FreeSpace::combine: one pose per view");
+  f.kind_ = Kind::kViews;
+  f.why_ = std::to_string(views.size()) + " views (";
+  for (std::size_t k = 0; k < views.size(); ++k) f.why_ += (k ? ", " : "") + views[k].why();
+  f.why_ += ")";
+  f.views_ = std::move(views);
+  f.X_CF_ = X_CF;
+  return f;
+}
+
+bool FreeSpace::known() const {
+  if (kind_ != Kind::kViews) return kind_ != Kind::kNone;
+  for (const auto& v : views_)
+    if (v.known()) return true;
+  return false;
+}
+
 bool FreeSpace::seen_through(const Eigen::Vector3f& p, float tol) const {
   if (!is_finite(p)) return false;
   float nearest = kInf;
   switch (kind_) {
     case Kind::kNone:
+      return false;
+    case Kind::kViews:
+      for (std::size_t k = 0; k < views_.size(); ++k)
+        if (views_[k].seen_through(X_CF_[k] * p, tol)) return true;
       return false;
     case Kind::kPixels: {
       const auto uv = project(K_, p);

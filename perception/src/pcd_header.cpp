@@ -150,6 +150,8 @@ PcdHeader check_pcd_header(const std::string& path) {
       if (n != 7) bad(path, line_no, "VIEWPOINT expects 7 numbers (tx ty tz qw qx qy qz), found " + std::to_string(n));
       for (std::size_t i = 1; i <= n; ++i)
         if (!parse_finite(w[i])) bad(path, line_no, "VIEWPOINT value '" + w[i] + "' is not a finite number");
+      for (std::size_t i = 1; i <= n; ++i) h.viewpoint[i - 1] = std::strtod(w[i].c_str(), nullptr);
+      h.has_viewpoint = true;
     } else if (key == "DATA") {
       if (n != 1 || (w[1] != "ascii" && w[1] != "binary" && w[1] != "binary_compressed"))
         bad(path, line_no, "DATA expects ascii, binary or binary_compressed, found '" + line.substr(4) + "'");

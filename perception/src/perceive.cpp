@@ -43,32 +43,8 @@ Scene object_alone(const Cloud& cloud, const SegmentationParams& params, bool fi
   return s;
 }
 
-}  // namespace
-
-InputSpec with_companion_files(InputSpec spec) {
-  const fs::path path(spec.path);
-  if (spec.path.empty() || path.extension() == ".pcd" || path.extension() == ".ply" || path.extension() == ".obj" ||
-      path.extension() == ".stl")
-    return spec;
-  const fs::path dir = path.parent_path();
-  if (spec.intrinsics_path.empty() && !spec.intrinsics && fs::is_regular_file(dir / "camera_info.yaml"))
-    spec.intrinsics_path = (dir / "camera_info.yaml").string();
-  if (spec.rgb_path.empty() && fs::is_regular_file(dir / "rgb.png") && path.filename() != "rgb.png")
-    spec.rgb_path = (dir / "rgb.png").string();
-  return spec;
-}
-
-Perceived perceive(const InputSpec& input, const SegmentationParams& params, const TargetSelector& target) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  LoadedInput loaded = load_input(input);
-  const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  Perceived p = perceive_loaded(std::move(loaded), params, target);
-  p.load_ms = load_ms;
-  return p;
-}
-
-Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, const TargetSelector& target) {
+Perceived perceive_impl(LoadedInput input, const SegmentationParams& params, const TargetSelector& target,
+                        FreeSpace* free_space) {
   using Clock = std::chrono::steady_clock;
   Perceived p;
   const auto t1 = Clock::now();
@@ -99,7 +75,7 @@ Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, c
     }
   }
   p.warnings = p.scene.warnings;
-  p.free_space = FreeSpace::from_input(p.input.cloud, p.input.intrinsics);
+  p.free_space = free_space ? std::move(*free_space) : FreeSpace::from_input(p.input.cloud, p.input.intrinsics);
   try {
     p.target = choose_target(p.scene, p.input.cloud, target, &p.warnings);
   } catch (const Error& e) {
@@ -108,6 +84,69 @@ Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, c
     p.target_error = e.what();
   }
   p.segment_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  return p;
+}
+
+
+}  // namespace
+
+InputSpec with_companion_files(InputSpec spec) {
+  const fs::path path(spec.path);
+  if (spec.path.empty() || path.extension() == ".pcd" || path.extension() == ".ply" || path.extension() == ".obj" ||
+      path.extension() == ".stl")
+    return spec;
+  const fs::path dir = path.parent_path();
+  if (spec.intrinsics_path.empty() && !spec.intrinsics && fs::is_regular_file(dir / "camera_info.yaml"))
+    spec.intrinsics_path = (dir / "camera_info.yaml").string();
+  if (spec.rgb_path.empty() && fs::is_regular_file(dir / "rgb.png") && path.filename() != "rgb.png")
+    spec.rgb_path = (dir / "rgb.png").string();
+  return spec;
+}
+
+Perceived perceive(const InputSpec& input, const SegmentationParams& params, const TargetSelector& target) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  LoadedInput loaded = load_input(input);
+  const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  Perceived p = perceive_loaded(std::move(loaded), params, target);
+  p.load_ms = load_ms;
+  return p;
+}
+
+Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, const TargetSelector& target) {
+  return perceive_impl(std::move(input), params, target, nullptr);
+}
+
+Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<std::string>& pose_files,
+                         const FusionParams& fusion, const SegmentationParams& params, const TargetSelector& target) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  std::vector<std::string> names;
+  for (const auto& s : specs) names.push_back(s.path);
+  const std::vector<Eigen::Isometry3d> X_WC = load_view_poses(names, pose_files);
+  std::vector<LoadedInput> views;
+  for (const auto& s : specs) {
+    LoadedInput v = load_input(with_companion_files(s));
+    if (v.kind == InputKind::kPcd) {  // points in the frame of its VIEWPOINT: into its camera frame
+      const Eigen::Isometry3f X_CV = pcd_viewpoint(s.path).inverse().cast<float>();
+      if (!X_CV.isApprox(Eigen::Isometry3f::Identity(), 1e-9f)) {
+        for (auto& q : v.cloud.points) q = X_CV * q;
+        for (auto& m : v.cloud.normals) m = X_CV.linear() * m;
+        if (v.cloud.organized()) v.intrinsics = estimate_intrinsics(v.cloud);
+      }
+    }
+    views.push_back(std::move(v));
+  }
+  const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  FusedInput fused = fuse_views(std::move(views), X_WC, names, fusion);
+  Perceived p = perceive_impl(std::move(fused.input), params, target, &fused.free_space);
+  // Normals estimated on merged views face F's origin: turned to the side their view saw.
+  for (auto& o : p.scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);
+  p.views = std::move(fused.views);
+  p.X_WF = fused.X_WF;
+  p.warnings.insert(p.warnings.begin(), fused.warnings.begin(), fused.warnings.end());
+  p.load_ms = load_ms;
+  p.fusion_ms = fused.ms;
   return p;
 }
 

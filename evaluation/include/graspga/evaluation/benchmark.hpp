@@ -32,6 +32,10 @@ struct BenchmarkParams {
   std::string ycb_dir;  ///< the YCB meshes (mustard_bottle/, gelatin_box/)
   int poses = 2;        ///< object yaws per object
   int views = 2;        ///< camera views per pose
+  /// Views fused into each scene's model (1: a single view); >1: that many cameras around the
+  /// table (scenegen::multi_view_poses, with its pose noise), refined and fused (fuse_views).
+  int views_per_scene = 1;
+  scenegen::MultiViewParams multi_view;
   /// Scenes and planner: the scene of (pose, view) is seeded from seed + pose and view.
   std::uint64_t seed = 1;
   MeshMethod mesh = ReconstructionParams{}.mesh;
@@ -57,6 +61,9 @@ struct BenchmarkRow {
   bool standoff_clear = false;
   std::string gt_collision;
   double plan_ms = 0;  ///< segmentation and planning
+  int fused_views = 1;
+  /// Multi-view: the largest error of a fused view's pose after refinement (against the truth).
+  double pose_error_mm = 0, pose_error_deg = 0;
   bool holds() const { return gt_pregrasp_collision_free && gt_force_closure; }
   /// "holds", "no closure", "collides" or "no pregrasp".
   std::string verdict() const;

@@ -91,6 +91,30 @@ SceneSpec make_tabletop_scene(const std::vector<std::pair<std::string, TriangleM
 
 Rendering render(const SceneSpec& spec);
 
+/// Several views of one scene, as a robot with a wrist camera takes them.
+struct MultiViewParams {
+  int views = 2;
+  double distance_m = 0.8;
+  double elevation_deg = 45.0;    ///< each view's elevation jitters by +-elevation_jitter_deg
+  double elevation_jitter_deg = 5.0;
+  double azimuth_jitter_deg = 10.0;  ///< about the even spacing 360 / views (view 0 at azimuth 0)
+  /// The error of the poses given with the views, in the camera frame, normal per axis: a
+  /// wrist camera's hand-eye calibration error (drawn once per scene, the same for every
+  /// view: translation sigma `calibration_m`, a turn of `calibration_deg` about each axis)
+  /// and the arm's own error per view (`per_view_m`, `per_view_deg`).
+  double calibration_m = 0.002, calibration_deg = 0.5;
+  double per_view_m = 0.0005, per_view_deg = 0.1;
+};
+
+/// The camera poses X_WC of `spec`'s scene seen by `p.views` cameras spaced around it (view 0
+/// where make_tabletop_scene() put the camera when its azimuth is 0), with their jitter from
+/// `seed`; and the same poses with the calibration error of `p` (what a user is given).
+struct MultiViewPoses {
+  std::vector<Eigen::Isometry3f> X_WC_true;
+  std::vector<Eigen::Isometry3d> X_WC_given;
+};
+MultiViewPoses multi_view_poses(const SceneSpec& spec, const MultiViewParams& p, std::uint64_t seed);
+
 /// Scenes beyond a camera looking down at a row of standing objects (the cases real
 /// recordings bring: docs/perception.md). Object `k` laid on its side (its axis along world
 /// x), centred at (x, y) on the table.
@@ -107,6 +131,12 @@ RgbImage render_still(const std::vector<SceneObject>& objects, const Eigen::Vect
                       const CameraIntrinsics& K, float table_m);
 /// Pinhole intrinsics of a width x height image with focal length f (pixels), centred.
 CameraIntrinsics centred_intrinsics(int width, int height, double f);
+
+/// Writes OUT/view_K/ (write_scene() of each view, scene.json with its true pose) and each
+/// view's given pose beside it (pose.yaml: X_WC), and OUT/trajectory.txt (the given poses as a
+/// TUM RGB-D trajectory, timestamps 0, 1, ...): the inputs of a multi-view plan.
+void write_multi_view_scene(const std::string& dir, const SceneSpec& spec, const MultiViewPoses& poses,
+                            bool with_pcd = false);
 
 /// Writes depth.png (16-bit mm), rgb.png, camera_info.yaml, labels.png, cloud.pcd
 /// (organized, from the noisy depth), object_K.obj (ground truth, camera frame) and

@@ -5,6 +5,7 @@
 /// observation and must go (free-space carving). Camera optical frame, metres; the sensor at
 /// the origin.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -27,15 +28,19 @@ class FreeSpace {
   /// otherwise nothing is known and why() says so.
   static FreeSpace from_input(const Cloud& cloud, const std::optional<CameraIntrinsics>& K, float bin_rad = 0.004f);
 
+  /// Several views: what any of them saw empty, queried in a frame F; `X_CF[k]` maps F into
+  /// view k's camera frame. Views that know nothing are kept (their why() is reported).
+  static FreeSpace combine(std::vector<FreeSpace> views, const std::vector<Eigen::Isometry3f>& X_CF);
+
   /// True when the sensor measured a surface more than `tol_m` behind `p_C` along its ray:
   /// it saw through `p_C`. False where nothing was measured (missing depth, outside the view).
   bool seen_through(const Eigen::Vector3f& p_C, float tol_m) const;
-  bool known() const { return kind_ != Kind::kNone; }
-  /// "pixels", "directions", or why nothing is known.
+  bool known() const;
+  /// "pixels", "directions", "N views (pixels, ...)", or why nothing is known.
   const std::string& why() const { return why_; }
 
  private:
-  enum class Kind { kNone, kPixels, kDirections };
+  enum class Kind { kNone, kPixels, kDirections, kViews };
   Kind kind_ = Kind::kNone;
   std::string why_ = "no input";
   // kPixels
@@ -45,6 +50,9 @@ class FreeSpace {
   // kDirections
   float bin_ = 0.004f;
   std::unordered_map<std::int64_t, float> range_;  ///< nearest range per direction bin
+  // kViews
+  std::vector<FreeSpace> views_;
+  std::vector<Eigen::Isometry3f> X_CF_;
   /// The two bin indices packed into one key (shifted as unsigned: a left shift of a negative
   /// value is undefined before C++20; UBSan found it). Same keys as before on two's complement.
   std::int64_t key(int a, int b) const {

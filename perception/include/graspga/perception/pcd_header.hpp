@@ -27,6 +27,10 @@ struct PcdHeader {
   std::uint64_t file_bytes = 0;
   /// binary_compressed: the two sizes that follow the header.
   std::uint64_t compressed_bytes = 0, uncompressed_bytes = 0;
+  /// VIEWPOINT tx ty tz qw qx qy qz: the sensor's pose in the frame of the points (PCL's
+  /// convention); absent in files before v0.7 that leave the line out.
+  bool has_viewpoint = false;
+  double viewpoint[7] = {0, 0, 0, 1, 0, 0, 0};
 };
 
 /// Reads and checks `path`'s header: every line known and in order, FIELDS/SIZE/TYPE/COUNT of

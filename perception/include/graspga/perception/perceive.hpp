@@ -5,6 +5,7 @@
 /// the Python module all start with.
 #include "graspga/perception/free_space.hpp"
 #include "graspga/perception/input.hpp"
+#include "graspga/perception/multiview.hpp"
 #include "graspga/perception/segmentation.hpp"
 
 namespace graspga {
@@ -26,13 +27,27 @@ struct Perceived {
   FreeSpace free_space;
   /// The scene's doubts and the target's, one line each.
   std::vector<std::string> warnings;
-  double load_ms = 0, segment_ms = 0;
+  /// Several views (perceive_views()): what the fusion did with each, and the output frame F
+  /// (the first view's camera frame) in the poses' world. Empty for one input.
+  std::vector<ViewReport> views;
+  Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
+  double load_ms = 0, segment_ms = 0, fusion_ms = 0;
 };
 
 /// Loads `input`, segments it and chooses the target (a selector that matches no object
 /// leaves target -1 and says why in target_error).
 /// @throws Error(kBadInput, kEmptyCloud, kNoPlane, kNoObject).
 Perceived perceive(const InputSpec& input, const SegmentationParams& params, const TargetSelector& target);
+
+/// Several views of one scene (depth images or clouds, each with its companion files as
+/// with_companion_files() finds them) with their camera poses (load_view_poses(): from
+/// `pose_files`, or each view's own), fused (fuse_views()) into one input in the first view's
+/// camera frame, then segmented as one input; normals take the side of the view that saw them
+/// and the completion is carved by every view. A PCD whose VIEWPOINT is not the identity has
+/// its points in the frame of that pose (PCL's convention): they are put in its camera frame
+/// first. @throws as perceive() and load_view_poses(), fuse_views().
+Perceived perceive_views(const std::vector<InputSpec>& views, const std::vector<std::string>& pose_files,
+                         const FusionParams& fusion, const SegmentationParams& params, const TargetSelector& target);
 
 /// The same for an input already in memory (arrays from Python: make_depth_input(),
 /// make_cloud_input()); `load_ms` is 0.
