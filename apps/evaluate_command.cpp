@@ -42,10 +42,12 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                   "arm's own (0.5 mm, 0.1 deg per view), refined and fused")
       ->capture_default_str()
       ->check(CLI::Range(1, 8));
-  cmd->add_option("--pose-noise-mm", o.pose_noise_mm, "multi-view: sigma of the hand-eye calibration's translation error per axis, mm")
+  cmd->add_option("--pose-noise-mm", o.pose_noise_mm,
+                  "multi-view: sigma of the hand-eye calibration's translation error per axis, mm")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 50.0));
-  cmd->add_option("--pose-noise-deg", o.pose_noise_deg, "multi-view: sigma of its rotation error about each axis, degrees")
+  cmd->add_option("--pose-noise-deg", o.pose_noise_deg,
+                  "multi-view: sigma of its rotation error about each axis, degrees")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
   // The planner's options, less those each configuration sets (objective, ranking) and the
@@ -103,8 +105,8 @@ int run_evaluate(EvaluateOptions& o) {
         csv << csv_line(r) << std::flush;
         if (!o.quiet)
           std::cout << r.hand << " " << r.config << " " << r.object << " pose " << r.pose << " view " << r.view
-                    << (r.fused_views > 1 ? " (" + std::to_string(r.fused_views) + " views fused)" : std::string()) << ": "
-                    << r.verdict() << " (Q " << std::fixed << std::setprecision(1) << r.q_mm << " mm, eps "
+                    << (r.fused_views > 1 ? " (" + std::to_string(r.fused_views) + " views fused)" : std::string())
+                    << ": " << r.verdict() << " (Q " << std::fixed << std::setprecision(1) << r.q_mm << " mm, eps "
                     << std::setprecision(3) << r.gt_epsilon << ", " << std::setprecision(0) << r.plan_ms << " ms)\n";
       },
       [&](const CandidateRow& c) { cand_csv << csv_line(c); });

@@ -123,7 +123,8 @@ void PerceptionOptions::finalize() {
   }
   if (!inputs.empty()) input.path = inputs[0];
   if (inputs.size() > 1 && !input.rgb_path.empty())
-    throw Error(ErrorKind::kUsage, "--rgb names one colour image: with several views put rgb.png beside each depth image");
+    throw Error(ErrorKind::kUsage,
+                "--rgb names one colour image: with several views put rgb.png beside each depth image");
   if (inputs.size() < 2 && !poses.empty())
     throw Error(ErrorKind::kUsage, "--poses is for several views of one scene (one input given)");
   intrinsics_given = input.intrinsics_path;

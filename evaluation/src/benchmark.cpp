@@ -5,6 +5,8 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <cstdio>
+#include <cstdlib>
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
@@ -162,11 +164,21 @@ JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pos
       for (auto& o : scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);
       s.model = build_object_model(scene.objects.at(choose_target(scene, fused.input.cloud, {})), scene.plane, recon,
                                    &fused.free_space);
+      // How far the fused views put the object from where it is: the error of each view's
+      // pose at the object's centre (its mid-height on its axis), and in angle.
+      const Eigen::Vector3d centre_W = (spec.objects[0].X_WO * Eigen::Vector3f(0, 0, 0.05f)).cast<double>();
+      const Eigen::Vector3d centre_F = poses.X_WC_true[0].cast<double>().inverse() * centre_W;
       for (std::size_t k = 1; k < fused.views.size(); ++k) {
         const Eigen::Isometry3d truth = poses.X_WC_true[0].cast<double>().inverse() * poses.X_WC_true[k].cast<double>();
+        const Eigen::Vector3d p_C = truth.inverse() * centre_F;
         const Eigen::Isometry3d err = truth.inverse() * fused.views[k].X_FC;
-        s.pose_error_mm = std::max(s.pose_error_mm, 1000.0 * err.translation().norm());
+        s.pose_error_mm = std::max(s.pose_error_mm, 1000.0 * (fused.views[k].X_FC * p_C - centre_F).norm());
         s.pose_error_deg = std::max(s.pose_error_deg, Eigen::AngleAxisd(err.linear()).angle() * 180.0 / M_PI);
+        if (std::getenv("GRASPGA_TRACE_FUSION"))
+          std::fprintf(stderr,
+                       "fusion %s pose %d view %d: refined %d, conflicts %.3f -> %.3f, error %.1f mm, note %s\n",
+                       obj.c_str(), pose, view, fused.views[k].refined, fused.views[k].conflicts_before,
+                       fused.views[k].conflicts_after, s.pose_error_mm, fused.views[k].note.c_str());
       }
     } catch (const Error&) {
       s.segmented = false;

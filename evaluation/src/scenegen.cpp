@@ -308,8 +308,7 @@ MultiViewPoses multi_view_poses(const SceneSpec& spec, const MultiViewParams& p,
   MultiViewPoses out;
   for (int k = 0; k < p.views; ++k) {
     const double el = (p.elevation_deg + (k ? p.elevation_jitter_deg * (2 * uniform01(rng) - 1) : 0.0)) * M_PI / 180;
-    const double az =
-        (360.0 * k / p.views + (k ? p.azimuth_jitter_deg * (2 * uniform01(rng) - 1) : 0.0)) * M_PI / 180;
+    const double az = (360.0 * k / p.views + (k ? p.azimuth_jitter_deg * (2 * uniform01(rng) - 1) : 0.0)) * M_PI / 180;
     const Eigen::Vector3f eye =
         target + static_cast<float>(p.distance_m) * Eigen::Vector3f(static_cast<float>(-std::cos(el) * std::cos(az)),
                                                                     static_cast<float>(-std::cos(el) * std::sin(az)),
@@ -321,7 +320,8 @@ MultiViewPoses multi_view_poses(const SceneSpec& spec, const MultiViewParams& p,
     const Eigen::Vector3d dt(normal(rng), normal(rng), normal(rng));
     const Eigen::Vector3d dr(normal(rng), normal(rng), normal(rng));
     Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-    if (dr.norm() > 0) D.linear() = Eigen::AngleAxisd(dr.norm() * sigma_deg * M_PI / 180, dr.normalized()).toRotationMatrix();
+    if (dr.norm() > 0)
+      D.linear() = Eigen::AngleAxisd(dr.norm() * sigma_deg * M_PI / 180, dr.normalized()).toRotationMatrix();
     D.translation() = sigma_m * dt;
     return D;
   };
@@ -332,8 +332,7 @@ MultiViewPoses multi_view_poses(const SceneSpec& spec, const MultiViewParams& p,
   return out;
 }
 
-void write_multi_view_scene(const std::string& dir, const SceneSpec& spec, const MultiViewPoses& poses,
-                            bool with_pcd) {
+void write_multi_view_scene(const std::string& dir, const SceneSpec& spec, const MultiViewPoses& poses, bool with_pcd) {
   std::filesystem::create_directories(dir);
   std::ostringstream traj;
   traj << "# timestamp tx ty tz qx qy qz qw: the given camera poses X_WC (TUM RGB-D format)\n";
@@ -353,8 +352,8 @@ void write_multi_view_scene(const std::string& dir, const SceneSpec& spec, const
       y << "  - [" << X(i, 0) << ", " << X(i, 1) << ", " << X(i, 2) << ", " << X(i, 3) << "]\n";
     write_file_atomically(sub + "/pose.yaml", y.str());
     const Eigen::Quaterniond q(X.linear());
-    traj << k << " " << X.translation().x() << " " << X.translation().y() << " " << X.translation().z() << " "
-         << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
+    traj << k << " " << X.translation().x() << " " << X.translation().y() << " " << X.translation().z() << " " << q.x()
+         << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
   }
   write_file_atomically(dir + "/trajectory.txt", traj.str());
 }

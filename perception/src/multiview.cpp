@@ -118,8 +118,8 @@ std::vector<TumPose> read_tum(const std::string& path, const std::string& text) 
     if (first == std::string::npos || line[first] == '#') continue;
     const std::string where = path + ":" + std::to_string(n);
     if (!line_numbers(line, v) || v.size() != 8)
-      bad(where, "expected 'timestamp tx ty tz qx qy qz qw' (TUM RGB-D trajectory), found '" + line.substr(0, 60) +
-                     "'");
+      bad(where,
+          "expected 'timestamp tx ty tz qx qy qz qw' (TUM RGB-D trajectory), found '" + line.substr(0, 60) + "'");
     out.push_back({v[0], pose_from_quaternion({v[1], v[2], v[3]}, v[7], v[4], v[5], v[6], where)});
   }
   return out;
@@ -136,12 +136,13 @@ Eigen::Isometry3d pose_from_matrix_text(const std::string& path) {
     if (first == std::string::npos || line[first] == '#') continue;
     std::string cleaned = line;
     std::replace(cleaned.begin(), cleaned.end(), ',', ' ');
-    if (!line_numbers(cleaned, v)) bad(path + ":" + std::to_string(n), "expected numbers, found '" + line.substr(0, 60) + "'");
+    if (!line_numbers(cleaned, v))
+      bad(path + ":" + std::to_string(n), "expected numbers, found '" + line.substr(0, 60) + "'");
     all.insert(all.end(), v.begin(), v.end());
   }
   if (all.size() != 16)
-    bad(path, "expected a 4 x 4 camera pose X_WC (16 numbers, row-major), found " + std::to_string(all.size()) +
-                  " numbers");
+    bad(path,
+        "expected a 4 x 4 camera pose X_WC (16 numbers, row-major), found " + std::to_string(all.size()) + " numbers");
   Eigen::Matrix4d M;
   for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = all[static_cast<std::size_t>(i)];
   return rigid_pose(M, path);
@@ -226,8 +227,8 @@ struct Agreement {
 
 /// How `src` (under X) lies on `tgt`: the share of its points with a target point within
 /// `near_m`, and their RMS point-to-plane distance.
-Agreement agreement(const PnCloud& src, const Eigen::Matrix4f& X, const PnCloud& tgt,
-                    const pcl::KdTreeFLANN<PN>& tree, double near_m) {
+Agreement agreement(const PnCloud& src, const Eigen::Matrix4f& X, const PnCloud& tgt, const pcl::KdTreeFLANN<PN>& tree,
+                    double near_m) {
   Agreement a;
   if (src.empty()) return a;
   std::vector<int> idx(1);
@@ -282,8 +283,7 @@ Eigen::Matrix4f point_to_plane(const PnCloud& src, const PnCloud& tgt, const pcl
       const Eigen::Vector3d np = T.linear() * q.getNormalVector3fMap().cast<double>();
       PN query;
       query.getVector3fMap() = p.cast<float>();
-      if (tree.nearestKSearch(query, 1, idx, d2) < 1 || d2[0] > params.max_distance_m * params.max_distance_m)
-        continue;
+      if (tree.nearestKSearch(query, 1, idx, d2) < 1 || d2[0] > params.max_distance_m * params.max_distance_m) continue;
       const PN& t = tgt[static_cast<std::size_t>(idx[0])];
       const Eigen::Vector3d n = t.getNormalVector3fMap().cast<double>();
       if (n.dot(np) < kMinCos) continue;
@@ -367,7 +367,8 @@ std::vector<Eigen::Vector3f> object_points(const Cloud& view_C, const Eigen::Iso
   grid.setLeafSize(0.003f, 0.003f, 0.003f);
   grid.filter(grid_pts);
   std::vector<Eigen::Vector3f> out;
-  const std::size_t step = std::max<std::size_t>(1, (grid_pts.size() + max_points - 1) / std::max<std::size_t>(1, max_points));
+  const std::size_t step =
+      std::max<std::size_t>(1, (grid_pts.size() + max_points - 1) / std::max<std::size_t>(1, max_points));
   for (std::size_t i = 0; i < grid_pts.size(); i += step) out.push_back(grid_pts[i].getVector3fMap());
   return out;
 }
@@ -375,7 +376,7 @@ std::vector<Eigen::Vector3f> object_points(const Cloud& view_C, const Eigen::Iso
 struct SlideResult {
   bool applied = false;
   Eigen::Isometry3f T = Eigen::Isometry3f::Identity();  ///< F to F
-  double before = 0, after = 0;                          ///< share of points in conflict
+  double before = 0, after = 0;                         ///< share of points in conflict
 };
 
 /// The free-space search of fuse_views(): view k's object points `mine` (in F) and the
@@ -418,7 +419,8 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
   auto search = [&](double x0, double y0, double yaw0, double range_m, double step_m, double range_deg,
                     double step_deg) {
     std::vector<Cand> all;
-    const int nt = static_cast<int>(std::lround(range_m / step_m)), nr = static_cast<int>(std::lround(range_deg / step_deg));
+    const int nt = static_cast<int>(std::lround(range_m / step_m)),
+              nr = static_cast<int>(std::lround(range_deg / step_deg));
     for (int a = -nr; a <= nr; ++a)
       for (int i = -nt; i <= nt; ++i)
         for (int j = -nt; j <= nt; ++j) {
@@ -583,8 +585,9 @@ std::vector<Eigen::Isometry3d> load_view_poses(const std::vector<std::string>& i
       out.push_back(pose_file((dir / "pose.txt").string()));
       any_non_identity = true;
     } else {
-      bad(in, "no camera pose for this view: give --poses (a TUM trajectory, or a 4 x 4 / YAML file per view), "
-              "or put pose.yaml beside it");
+      bad(in,
+          "no camera pose for this view: give --poses (a TUM trajectory, or a 4 x 4 / YAML file per view), "
+          "or put pose.yaml beside it");
     }
   }
   if (!without.empty() && n > 1)
@@ -625,7 +628,8 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
     r.name = names[k];
     r.X_WC = X_WC[k];
     if (views[k].kind == InputKind::kMesh)
-      throw Error(ErrorKind::kBadInput, names[k] + ": a mesh cannot be one of several views (give depth images or clouds)");
+      throw Error(ErrorKind::kBadInput,
+                  names[k] + ": a mesh cannot be one of several views (give depth images or clouds)");
     r.points = views[k].cloud.count_finite();
     if (r.points == 0) throw Error(ErrorKind::kEmptyCloud, names[k] + ": the view has no finite point");
     Eigen::Isometry3d X_FC = X_WC[0].inverse() * X_WC[k];
@@ -659,7 +663,7 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
         const Eigen::Matrix4f T = point_to_plane(*moving, *target, tree, params, constrained, converged);
         r.constrained_directions = constrained;
         const Eigen::Isometry3d D(T.cast<double>());
-        r.correction_mm = 1000.0 * D.translation().norm();
+        r.correction_mm = 1000.0 * (D * centre - centre).norm();  // where the views look, not at the camera
         r.correction_deg = Eigen::AngleAxisd(D.linear()).angle() * 180.0 / M_PI;
         const Agreement after = agreement(*src, T, *target, tree, params.overlap_distance_m);
         if (!converged || !T.allFinite()) {
@@ -679,23 +683,24 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
         // what each view saw empty places the other: the slide and turn along the table that
         // puts fewest points of one view where another saw through.
         if (r.refined && have_plane && own.known()) {
-          const std::vector<Eigen::Vector3f> mine = object_points(views[k].cloud, X_FC.cast<float>(),
-                                                                  centre.cast<float>(), radius, plane_n, plane_d,
-                                                                  params.silhouette_points);
+          const std::vector<Eigen::Vector3f> mine =
+              object_points(views[k].cloud, X_FC.cast<float>(), centre.cast<float>(), radius, plane_n, plane_d,
+                            params.silhouette_points);
           bool others = false;
           for (std::size_t j = 0; j < k; ++j) others = others || !objects_F[j].empty();
           if (mine.size() >= 50 && others) {
-            const SlideResult sr = slide_along_table(mine, objects_F, seen, X_CF, own, X_FC.cast<float>(), plane_n,
-                                                     plane_d, k, params);
+            const SlideResult sr =
+                slide_along_table(mine, objects_F, seen, X_CF, own, X_FC.cast<float>(), plane_n, plane_d, k, params);
             r.conflicts_before = sr.before;
             r.conflicts_after = sr.after;
             if (sr.applied) {
               X_FC = sr.T.cast<double>() * X_FC;
               pcl::transformPointCloudWithNormals(*src, *src, sr.T.matrix());
               const Eigen::Isometry3d D = X_FC * X_FC_given[k].inverse();
-              r.correction_mm = 1000.0 * D.translation().norm();
+              r.correction_mm = 1000.0 * (D * centre - centre).norm();
               r.correction_deg = Eigen::AngleAxisd(D.linear()).angle() * 180.0 / M_PI;
-              r.residual_mm = agreement(*src, Eigen::Matrix4f::Identity(), *target, tree, params.overlap_distance_m).rms_mm;
+              r.residual_mm =
+                  agreement(*src, Eigen::Matrix4f::Identity(), *target, tree, params.overlap_distance_m).rms_mm;
             }
           }
         }

@@ -87,7 +87,6 @@ Perceived perceive_impl(LoadedInput input, const SegmentationParams& params, con
   return p;
 }
 
-
 }  // namespace
 
 InputSpec with_companion_files(InputSpec spec) {

@@ -110,6 +110,11 @@ std::vector<std::pair<std::string, std::string>> cyclic_hand() {
 
 const std::string kPlan = "plan {s}/depth.png --out {d}/o --evaluations 2000 --threads 1 -q ";
 const std::string kSeg = "segment {d}/x.pcd --out {d}/o ";
+/// Two views of the glass sample (the same image twice), for the pose files of each case.
+const std::string kMv = "segment {s}/depth.png {s}/depth.png --out {d}/o ";
+const std::string kNoViewpointPcd =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS "
+    "3\nDATA ascii\n0 0 1\n0 0.1 1\n0.1 0 1\n";
 
 std::vector<BadCase> cases() {
   const std::string src = GRASPGA_SOURCE_DIR;
@@ -554,9 +559,76 @@ std::vector<BadCase> cases() {
        "segment {d}/o/object_0.obj --out {d}/o",
        7,
        "is an input of this command"},
-      {"out_score_picture_is_the_object", {{"m.obj", "@" + src + "/data/samples/glass/object_0.obj"}},
-       "score {d}/m.obj --hand parallel --pose 0,0,0.3,1,0,0,0 --dofs 0.02 --picture {d}/m.obj", 7,
+      {"out_score_picture_is_the_object",
+       {{"m.obj", "@" + src + "/data/samples/glass/object_0.obj"}},
+       "score {d}/m.obj --hand parallel --pose 0,0,0.3,1,0,0,0 --dofs 0.02 --picture {d}/m.obj",
+       7,
        "refusing to overwrite it"},
+      // Several views (docs/multiview.md): the glass sample twice, with poses that are wrong.
+      {"mv_tum_fewer_poses", {{"t.txt", "0 0 0 0 0 0 0 1\n"}}, kMv + "--poses {d}/t.txt", 3, "1 pose for 2 views"},
+      {"mv_tum_more_poses_no_stamps",
+       {{"t.txt", "0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1\n"}},
+       kMv + "--poses {d}/t.txt",
+       3,
+       "cannot tell which pose is whose"},
+      {"mv_tum_nan", {{"t.txt", "0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n"}}, kMv + "--poses {d}/t.txt", 3, "t.txt:2"},
+      {"mv_tum_not_unit", {{"t.txt", "0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 2\n"}}, kMv + "--poses {d}/t.txt", 3, "norm is 2"},
+      {"mv_tum_words", {{"t.txt", "0 0 0 0 0 0 0 1\n1 a b c d e f g\n"}}, kMv + "--poses {d}/t.txt", 3, "TUM"},
+      {"mv_matrix_scaled",
+       {{"a.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"}, {"b.txt", "2 0 0 0\n0 2 0 0\n0 0 2 0\n0 0 0 1\n"}},
+       kMv + "--poses {d}/a.txt,{d}/b.txt",
+       3,
+       "not rigid"},
+      {"mv_matrix_reflection",
+       {{"a.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"}, {"b.txt", "-1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"}},
+       kMv + "--poses {d}/a.txt,{d}/b.txt",
+       3,
+       "reflection"},
+      {"mv_matrix_short",
+       {{"a.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n"}, {"b.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"}},
+       kMv + "--poses {d}/a.txt,{d}/b.txt",
+       3,
+       "found 12 numbers"},
+      {"mv_matrix_last_row",
+       {{"a.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1\n"}, {"b.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"}},
+       kMv + "--poses {d}/a.txt,{d}/b.txt",
+       3,
+       "last row"},
+      {"mv_yaml_no_pose",
+       {{"a.yaml", "X_WC: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n"}, {"b.yaml", "pose: 3\n"}},
+       kMv + "--poses {d}/a.yaml,{d}/b.yaml",
+       3,
+       "expected X_WC"},
+      {"mv_pose_file_count",
+       {{"a.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"},
+        {"b.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"},
+        {"c.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"}},
+       kMv + "--poses {d}/a.txt,{d}/b.txt,{d}/c.txt",
+       3,
+       "3 pose files for 2 views"},
+      {"mv_no_overlap",
+       {{"t.txt", "0 0 0 0 0 0 0 1\n1 3 0 0 0 0 0 1\n"}},
+       kMv + "--poses {d}/t.txt",
+       3,
+       "does not overlap"},
+      {"mv_no_pose_at_all", {}, kMv, 3, "no camera pose for this view"},
+      {"mv_pcd_without_viewpoint",
+       {{"a.pcd", kNoViewpointPcd}, {"b.pcd", kNoViewpointPcd}},
+       "segment {d}/a.pcd {d}/b.pcd --out {d}/o",
+       3,
+       "without VIEWPOINT"},
+      {"mv_pcd_identity_viewpoints",
+       {{"a.pcd", xyz_pcd("3", "ascii", "0 0 1\n0 0.1 1\n0.1 0 1\n")},
+        {"b.pcd", xyz_pcd("3", "ascii", "0 0 1\n0 0.1 1\n0.1 0 1\n")}},
+       "segment {d}/a.pcd {d}/b.pcd --out {d}/o",
+       3,
+       "identity VIEWPOINT"},
+      {"mv_poses_for_one_view",
+       {{"t.txt", "0 0 0 0 0 0 0 1\n"}},
+       "segment {s}/depth.png --poses {d}/t.txt --out {d}/o",
+       2,
+       "--poses is for several views"},
+      {"mv_rgb_for_several", {}, kMv + "--rgb {s}/rgb.png", 2, "--rgb names one colour image"},
       {"eval_foreign_results",
        {{"o/results.csv", "mine"}},
        "evaluate --out {d}/o --objects glass --poses 1 --views 1",
@@ -626,7 +698,7 @@ TEST(BadInput, TheCorpusHasAHundredCasesAcrossEveryInputKind) {
   EXPECT_GE(all.size(), 100u);
   std::map<std::string, int> kinds;
   for (const auto& c : all) ++kinds[c.name.substr(0, c.name.find('_'))];
-  for (const char* k : {"pcd", "ply", "obj", "stl", "depth", "rgb", "ci", "opt", "cfg", "hand", "out"})
+  for (const char* k : {"pcd", "ply", "obj", "stl", "depth", "rgb", "ci", "opt", "cfg", "hand", "out", "mv"})
     EXPECT_GE(kinds[k], 1) << k;
 }
 

@@ -182,6 +182,46 @@ TEST(Plan, NoPregraspSaysWhyWithItsOwnExitCode) {
   }
 }
 
+TEST(Plan, SeveralViewsWithTheirPosesFileOrTrajectory) {
+  const std::string d = test::temp_dir("plan_mv");
+  ASSERT_EQ(std::system((test::bin("graspga-make-scenes") + " --out " + d +
+                         " --objects glass --views-per-scene 2 --no-pcd > /dev/null")
+                            .c_str()),
+            0);
+  const std::string v0 = d + "/glass_mv2/view_0/depth.png", v1 = d + "/glass_mv2/view_1/depth.png";
+  // The poses beside the images (pose.yaml), and the same poses as a TUM trajectory.
+  auto r = graspga("plan " + v0 + " " + v1 + " --out " + d + "/a --evaluations 20000 --threads 1 --seed 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("2 views fused"), std::string::npos) << r.out;
+  r = graspga("plan " + v0 + " " + v1 + " --poses " + d + "/glass_mv2/trajectory.txt --out " + d +
+              "/b --evaluations 20000 --threads 1 --seed 2 -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto a = load(d + "/a/grasps.json"), b = load(d + "/b/grasps.json");
+  expect_valid_grasps_json(a, 4);
+  const auto& mv = a["input"]["multi_view"];
+  ASSERT_EQ(mv["views"].size(), 2u);
+  EXPECT_TRUE(mv["views"][1]["refined"].get<bool>());
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      EXPECT_NEAR(mv["views"][1]["X_FC"][i][j].get<double>(),
+                  b["input"]["multi_view"]["views"][1]["X_FC"][i][j].get<double>(), 1e-6);
+  for (int i = 0; i < 3; ++i)  // the same grasp (the two files differ in their last digits)
+    EXPECT_NEAR(a["pregrasps"][0]["pose_camera"]["position_m"][i].get<double>(),
+                b["pregrasps"][0]["pose_camera"]["position_m"][i].get<double>(), 1e-4);
+  // Every pose also in the views' world: X_WF * pose_camera.
+  Eigen::Matrix4d X_WF, cam, world;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      X_WF(i, j) = mv["X_WF"][i][j].get<double>();
+      cam(i, j) = a["pregrasps"][0]["pose_camera"]["matrix"][i][j].get<double>();
+      world(i, j) = a["pregrasps"][0]["pose_world"]["matrix"][i][j].get<double>();
+    }
+  EXPECT_TRUE((X_WF * cam).isApprox(world, 1e-9));
+  // The output frame is the first camera's: the target's centroid in it is in front of it.
+  EXPECT_GT(a["object"]["X_CO"]["position_m"][2].get<double>(), 0.5);
+  std::filesystem::remove_all(d);
+}
+
 TEST(Evaluate, RunsOnASmallSceneSetAndWritesItsTables) {
   const std::string out = test::temp_dir("evaluate");
   const Result r = graspga(

@@ -95,7 +95,7 @@ Rendering render(const SceneSpec& spec);
 struct MultiViewParams {
   int views = 2;
   double distance_m = 0.8;
-  double elevation_deg = 45.0;    ///< each view's elevation jitters by +-elevation_jitter_deg
+  double elevation_deg = 45.0;  ///< each view's elevation jitters by +-elevation_jitter_deg
   double elevation_jitter_deg = 5.0;
   double azimuth_jitter_deg = 10.0;  ///< about the even spacing 360 / views (view 0 at azimuth 0)
   /// The error of the poses given with the views, in the camera frame, normal per axis: a

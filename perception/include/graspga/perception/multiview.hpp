@@ -51,7 +51,7 @@ struct FusionParams {
   double max_distance_m = 0.02;      ///< ICP correspondences farther apart are ignored
   int iterations = 30;               ///< ICP iterations at most
   int max_source_points = 3000;      ///< points of the moving view the ICP uses (evenly taken)
-  double max_correction_m = 0.03;    ///< a refinement moving a view more than this is refused
+  double max_correction_m = 0.03;    ///< a refinement moving the scene more than this is refused
   double max_correction_deg = 5.0;   ///< or turning it more than this
   double overlap_distance_m = 0.01;  ///< a view's point with another view's this near overlaps
   double min_overlap = 0.05;         ///< views overlapping less than this share of points: error
@@ -66,20 +66,21 @@ struct FusionParams {
 
 /// What the fusion did with one view.
 struct ViewReport {
-  std::string name;                                          ///< the input's file, or "view K"
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();    ///< as given
-  Eigen::Isometry3d X_FC = Eigen::Isometry3d::Identity();    ///< as used (refined), in F
-  std::size_t points = 0;                                    ///< finite points of the view
-  double overlap = 1.0;                                      ///< share of its points near the views before it
-  bool refined = false;                                      ///< the ICP correction was applied
+  std::string name;                                        ///< the input's file, or "view K"
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  ///< as given
+  Eigen::Isometry3d X_FC = Eigen::Isometry3d::Identity();  ///< as used (refined), in F
+  std::size_t points = 0;                                  ///< finite points of the view
+  double overlap = 1.0;                                    ///< share of its points near the views before it
+  bool refined = false;                                    ///< the ICP correction was applied
   int constrained_directions = 0;  ///< of the 6 pose directions, how many the surfaces constrained
   /// Share of the objects' points of this view and the ones before that lie where another
   /// view saw through, before and after the slide along the table.
   double conflicts_before = 0, conflicts_after = 0;
-  double correction_mm = 0, correction_deg = 0;              ///< what the ICP changed
-  double residual_mm = 0;   ///< RMS point-to-plane distance to the views before it, after
-  double residual_before_mm = 0;                             ///< the same with the given pose
-  std::string note;         ///< why a refinement was not applied, or empty
+  /// What the registration changed: how far it moved the point the views look at, and the turn.
+  double correction_mm = 0, correction_deg = 0;
+  double residual_mm = 0;         ///< RMS point-to-plane distance to the views before it, after
+  double residual_before_mm = 0;  ///< the same with the given pose
+  std::string note;               ///< why a refinement was not applied, or empty
 };
 
 struct FusedInput {
