@@ -5,8 +5,6 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
-#include <cstdio>
-#include <cstdlib>
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
@@ -174,11 +172,6 @@ JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pos
         const Eigen::Isometry3d err = truth.inverse() * fused.views[k].X_FC;
         s.pose_error_mm = std::max(s.pose_error_mm, 1000.0 * (fused.views[k].X_FC * p_C - centre_F).norm());
         s.pose_error_deg = std::max(s.pose_error_deg, Eigen::AngleAxisd(err.linear()).angle() * 180.0 / M_PI);
-        if (std::getenv("GRASPGA_TRACE_FUSION"))
-          std::fprintf(stderr,
-                       "fusion %s pose %d view %d: refined %d, conflicts %.3f -> %.3f, error %.1f mm, note %s\n",
-                       obj.c_str(), pose, view, fused.views[k].refined, fused.views[k].conflicts_before,
-                       fused.views[k].conflicts_after, s.pose_error_mm, fused.views[k].note.c_str());
       }
     } catch (const Error&) {
       s.segmented = false;

@@ -90,40 +90,63 @@ bool FreeSpace::known() const {
   return false;
 }
 
-bool FreeSpace::seen_through(const Eigen::Vector3f& p, float tol) const {
-  if (!is_finite(p)) return false;
-  float nearest = kInf;
+float FreeSpace::nearest_surface(const Eigen::Vector3f& p, float& own) const {
   switch (kind_) {
     case Kind::kNone:
-      return false;
     case Kind::kViews:
-      for (std::size_t k = 0; k < views_.size(); ++k)
-        if (views_[k].seen_through(X_CF_[k] * p, tol)) return true;
-      return false;
+      return kInf;
     case Kind::kPixels: {
+      own = p.z();
       const auto uv = project(K_, p);
-      if (!uv) return false;
+      if (!uv) return kInf;
       const int u0 = static_cast<int>(std::lround(uv->x())), v0 = static_cast<int>(std::lround(uv->y()));
-      if (u0 < 1 || v0 < 1 || u0 >= width_ - 1 || v0 >= height_ - 1) return false;  // outside what was seen
+      if (u0 < 1 || v0 < 1 || u0 >= width_ - 1 || v0 >= height_ - 1) return kInf;  // outside what was seen
       // A missing pixel (a dropout at a depth edge, a dark surface) says nothing.
-      if (depth_[static_cast<std::size_t>(v0) * width_ + u0] == kInf) return false;
+      if (depth_[static_cast<std::size_t>(v0) * width_ + u0] == kInf) return kInf;
+      float nearest = kInf;
       for (int dv = -1; dv <= 1; ++dv)
         for (int du = -1; du <= 1; ++du)
           nearest = std::min(nearest, depth_[static_cast<std::size_t>(v0 + dv) * width_ + (u0 + du)]);
-      return nearest < kInf && p.z() < nearest - tol;
+      return nearest;
     }
     case Kind::kDirections: {
+      own = p.norm();
       const Eigen::Vector2i b = direction_bin(p, bin_);
+      float nearest = kInf;
       for (int db = -1; db <= 1; ++db)
         for (int da = -1; da <= 1; ++da) {
           auto it = range_.find(key(b.x() + da, b.y() + db));
-          if (it == range_.end()) return false;  // a gap next to it: not known to be empty
+          if (it == range_.end()) return kInf;  // a gap next to it: not known to be empty
           nearest = std::min(nearest, it->second);
         }
-      return p.norm() < nearest - tol;
+      return nearest;
     }
   }
-  return false;
+  return kInf;
+}
+
+bool FreeSpace::seen_through(const Eigen::Vector3f& p, float tol) const {
+  if (!is_finite(p)) return false;
+  if (kind_ == Kind::kViews) {
+    for (std::size_t k = 0; k < views_.size(); ++k)
+      if (views_[k].seen_through(X_CF_[k] * p, tol)) return true;
+    return false;
+  }
+  float own = 0;
+  const float nearest = nearest_surface(p, own);
+  return nearest < kInf && own < nearest - tol;
+}
+
+float FreeSpace::clearance(const Eigen::Vector3f& p) const {
+  if (!is_finite(p)) return -kInf;
+  if (kind_ == Kind::kViews) {
+    float c = -kInf;
+    for (std::size_t k = 0; k < views_.size(); ++k) c = std::max(c, views_[k].clearance(X_CF_[k] * p));
+    return c;
+  }
+  float own = 0;
+  const float nearest = nearest_surface(p, own);
+  return nearest < kInf ? nearest - own : -kInf;
 }
 
 }  // namespace graspga

@@ -450,7 +450,34 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
   const double R = params.slide_range_m, A = params.slide_range_deg;
   const Cand coarse = search(0, 0, 0, R, R / 10, A, A / 2);
   const Cand fine = search(coarse.x, coarse.y, coarse.yaw, R / 10, R / 40, A / 4, A / 8);
-  const Eigen::Isometry3f T = pose(fine.x, fine.y, fine.yaw);
+  Cand last = fine;
+  {
+    // Last, how far points lie in front of the other view's surface (beyond 1 mm, at most
+    // 1 cm each), summed: smooth where the count is flat, its least is the pose.
+    auto hinge = [&](const Eigen::Isometry3f& T) {
+      double sum = 0;
+      const Eigen::Isometry3f X_CkF = (T * X_FC).inverse();
+      auto add = [&sum](float c) { sum += std::min(0.01, std::max(0.0, static_cast<double>(c) - 0.001)); };
+      for (std::size_t j = 0; j < k; ++j) {
+        for (const auto& p : mine) add(seen[j].clearance(X_CF[j] * (T * p)));
+        for (const auto& q : others[j]) add(own.clearance(X_CkF * q));
+      }
+      return sum;
+    };
+    double best = hinge(pose(fine.x, fine.y, fine.yaw));
+    const double step = R / 100, astep = A / 16;
+    for (int a = -2; a <= 2; ++a)
+      for (int i = -6; i <= 6; ++i)
+        for (int j = -6; j <= 6; ++j) {
+          const double x = fine.x + i * step, y = fine.y + j * step, yaw = fine.yaw + a * astep;
+          const double h = hinge(pose(x, y, yaw));
+          if (h < best) {
+            best = h;
+            last = {x, y, yaw, 0};
+          }
+        }
+  }
+  const Eigen::Isometry3f T = pose(last.x, last.y, last.yaw);
   const int at_end = conflicts(T);
   r.after = static_cast<double>(at_end) / static_cast<double>(total);
   if (at_end + std::max(3, at_start / 10) <= at_start) {

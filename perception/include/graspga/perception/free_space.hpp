@@ -35,12 +35,19 @@ class FreeSpace {
   /// True when the sensor measured a surface more than `tol_m` behind `p_C` along its ray:
   /// it saw through `p_C`. False where nothing was measured (missing depth, outside the view).
   bool seen_through(const Eigen::Vector3f& p_C, float tol_m) const;
+  /// How far in front of the measured surface `p_C` lies along its ray (the largest over
+  /// several views), metres: seen_through(p, tol) is clearance(p) > tol; -infinity where
+  /// nothing was measured.
+  float clearance(const Eigen::Vector3f& p_C) const;
   bool known() const;
   /// "pixels", "directions", "N views (pixels, ...)", or why nothing is known.
   const std::string& why() const { return why_; }
 
  private:
   enum class Kind { kNone, kPixels, kDirections, kViews };
+  /// One view's nearest measured surface around p's ray (+inf where none), and p's own depth
+  /// or range in `own`.
+  float nearest_surface(const Eigen::Vector3f& p, float& own) const;
   Kind kind_ = Kind::kNone;
   std::string why_ = "no input";
   // kPixels
