@@ -88,6 +88,7 @@ class PlannerCore {
                                    const std::string& rgb_path, std::optional<double> depth_scale) const {
     PerceptionOptions po = o_.perception;
     po.input.path = path;
+    po.inputs.clear();  // the parse's placeholder INPUT; the module plans one input
     if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
     if (!rgb_path.empty()) po.input.rgb_path = rgb_path;
     if (depth_scale) po.input.depth_units_per_m = *depth_scale;
@@ -141,7 +142,8 @@ PerceptionOptions segment_options(const std::vector<std::string>& args, const st
   parse_args(app, all);
   if (!o.config.empty()) apply_config_file(*o.command, o.config);
   PerceptionOptions po = o.perception;
-  if (path.empty()) po.input.path.clear();
+  po.inputs.clear();  // one input: input.path (the parse's INPUT, or arrays)
+  po.input.path = path;
   if (depth_scale) po.input.depth_units_per_m = *depth_scale;
   po.finalize();
   return po;
