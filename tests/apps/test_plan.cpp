@@ -204,7 +204,7 @@ TEST(Plan, SeveralViewsWithTheirPosesFileOrTrajectory) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       EXPECT_NEAR(mv["views"][1]["X_FC"][i][j].get<double>(),
-                  b["input"]["multi_view"]["views"][1]["X_FC"][i][j].get<double>(), 1e-6);
+                  b["input"]["multi_view"]["views"][1]["X_FC"][i][j].get<double>(), 1e-4);  // 9 digits in the file
   for (int i = 0; i < 3; ++i)  // the same grasp (the two files differ in their last digits)
     EXPECT_NEAR(a["pregrasps"][0]["pose_camera"]["position_m"][i].get<double>(),
                 b["pregrasps"][0]["pose_camera"]["position_m"][i].get<double>(), 1e-4);
