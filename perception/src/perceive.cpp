@@ -1,5 +1,6 @@
 #include "graspga/perception/perceive.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -124,14 +125,30 @@ Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<
   for (const auto& s : specs) names.push_back(s.path);
   const std::vector<Eigen::Isometry3d> X_WC = load_view_poses(names, pose_files);
   std::vector<LoadedInput> views;
+  std::vector<std::string> notes;
   for (const auto& s : specs) {
     LoadedInput v = load_input(with_companion_files(s));
     if (v.kind == InputKind::kPcd) {  // points in the frame of its VIEWPOINT: into its camera frame
       const Eigen::Isometry3f X_CV = pcd_viewpoint(s.path).inverse().cast<float>();
       if (!X_CV.isApprox(Eigen::Isometry3f::Identity(), 1e-9f)) {
-        for (auto& q : v.cloud.points) q = X_CV * q;
-        for (auto& m : v.cloud.normals) m = X_CV.linear() * m;
-        if (v.cloud.organized()) v.intrinsics = estimate_intrinsics(v.cloud);
+        // Unless that puts most points behind the sensor: then the file's points are already
+        // in its sensor's frame (PCL's OpenNI grabber writes VIEWPOINT 0 0 0 0 1 0 0 so).
+        std::size_t finite = 0, behind = 0;
+        for (const auto& q : v.cloud.points)
+          if (is_finite(q)) {
+            ++finite;
+            behind += (X_CV * q).z() <= 0.f;
+          }
+        if (2 * behind > finite) {
+          notes.push_back(s.path + ": its VIEWPOINT would put " +
+                          std::to_string(static_cast<int>(100.0 * behind / std::max<std::size_t>(1, finite))) +
+                          "% of its points behind the sensor: the points are taken as in the sensor's frame "
+                          "already (the VIEWPOINT still gives the view's pose)");
+        } else {
+          for (auto& q : v.cloud.points) q = X_CV * q;
+          for (auto& m : v.cloud.normals) m = X_CV.linear() * m;
+          if (v.cloud.organized()) v.intrinsics = estimate_intrinsics(v.cloud);
+        }
       }
     }
     views.push_back(std::move(v));
@@ -144,6 +161,7 @@ Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<
   p.views = std::move(fused.views);
   p.X_WF = fused.X_WF;
   p.warnings.insert(p.warnings.begin(), fused.warnings.begin(), fused.warnings.end());
+  p.warnings.insert(p.warnings.begin(), notes.begin(), notes.end());
   p.load_ms = load_ms;
   p.fusion_ms = fused.ms;
   return p;
