@@ -1,6 +1,7 @@
 #include "graspga/planner/plan/planner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
@@ -22,6 +23,22 @@ std::uint64_t run_seed(std::uint64_t seed, int k) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
+}
+
+/// Calls f(i, w) for i in [0, n) on up to `threads` workers w = 0, 1, ... (worker 0 is the
+/// calling thread), each taking the next index as it finishes one. What f(i, w) computes
+/// must not depend on w or on the order of the calls (w only picks scratch space).
+template <class F>
+void parallel_for(std::size_t n, int threads, F&& f) {
+  const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, threads)));
+  std::atomic<std::size_t> next{0};
+  auto work = [&](std::size_t w) {
+    for (std::size_t i = next++; i < n; i = next++) f(i, w);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& th : pool) th.join();
 }
 
 /// The torque scale of the wrench spaces: the object's radius (at least 1 mm).
@@ -149,16 +166,10 @@ void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::s
       }
     }
   };
-  const std::size_t threads = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, st.threads)));
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      EvalWorkspace ws = ev.make_workspace();
-      for (std::size_t i = t; i < n; i += threads) climb(i, ws);
-    });
-  EvalWorkspace ws = ev.make_workspace();
-  for (std::size_t i = 0; i < n; i += threads) climb(i, ws);
-  for (auto& th : pool) th.join();
+  std::vector<EvalWorkspace> ws;
+  for (std::size_t w = 0; w < std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, st.threads))); ++w)
+    ws.push_back(ev.make_workspace());
+  parallel_for(n, st.threads, [&](std::size_t i, std::size_t w) { climb(i, ws[w]); });
 }
 
 /// The search: `restarts` runs of the optimiser sharing the budget; the candidates of all
@@ -253,10 +264,14 @@ PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const 
   const auto t1 = Clock::now();
   const std::size_t examine = by_epsilon ? std::max<std::size_t>(sel.top, sel.candidates) : sel.top;
   out.selection = select_pregrasps(ev, fcl, candidates, examine, sel.max_q_mm, std::max(1, sp.restarts) == 1);
-  for (auto& p : out.selection.pregrasps) {
-    PlannedGrasp& g = out.grasps.emplace_back(execute_pregrasp(ev, params.execution, std::move(p)));
+  // Each selected pregrasp executed and scored on its own (in parallel: the grasps do not
+  // depend on each other, so the result is the same for any thread count).
+  out.grasps.resize(out.selection.pregrasps.size());
+  parallel_for(out.grasps.size(), out.threads, [&](std::size_t i, std::size_t) {
+    PlannedGrasp& g = out.grasps[i];
+    g = execute_pregrasp(ev, params.execution, std::move(out.selection.pregrasps[i]));
     score_grasp(ev, fcl, wrench, closure_bound(ev, wrench, g.closed), g);
-  }
+  });
   out.selection.pregrasps.clear();  // moved into grasps
   if (by_epsilon) {
     const Stages st{ev, fcl, objective, params, out.threads};
