@@ -32,7 +32,13 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Only the PCL components the code uses: fewer headers, less to link.
 find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation features surface registration)
+# OpenCV for image matrices and drawing; its imgcodecs only for the experiments program
+# (bench/): the library reads and writes images through the codec libraries themselves.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)

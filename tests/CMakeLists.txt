@@ -17,7 +17,9 @@ endfunction()
 
 graspga_test(test_core core/test_random.cpp core/test_atomic_file.cpp)
 graspga_test(test_perception perception/test_io.cpp perception/test_camera.cpp perception/test_segmentation.cpp
-             perception/test_any_camera.cpp perception/test_multiview.cpp)
+             perception/test_any_camera.cpp perception/test_multiview.cpp perception/test_image_formats.cpp)
+# The format tests write their files with the codec libraries themselves.
+target_link_libraries(test_perception PRIVATE TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR)
 graspga_test(test_reconstruction reconstruction/test_mesh.cpp reconstruction/test_object_model.cpp evaluation/test_scenegen.cpp)
 graspga_test(test_cli apps/test_cli.cpp apps/test_plan.cpp apps/test_score.cpp apps/test_bad_inputs.cpp
              apps/test_outputs.cpp)

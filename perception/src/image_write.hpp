@@ -1,8 +1,7 @@
 #pragma once
-// Internal to perception/: an OpenCV image encoded in memory (the format from the name's
-// extension) and written through write_file_atomically, whose every write is checked: a
-// full disk is an error, never a truncated picture (cv::imwrite does not report a short
-// write).
+// Internal to perception/: an OpenCV image encoded as PNG in memory (image_codecs.hpp) and
+// written through write_file_atomically, whose every write is checked: a full disk is an
+// error, never a truncated picture.
 #include <opencv2/core.hpp>
 #include <string>
 

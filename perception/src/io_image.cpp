@@ -1,16 +1,17 @@
-// Image input/output through OpenCV (kept inside this file).
+// Image input/output: the codec libraries (image_codecs.cpp) into OpenCV matrices (kept
+// inside perception/).
 #include <stdexcept>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
+#include "image_codecs.hpp"
 #include "image_write.hpp"
 
 namespace graspga {
@@ -28,43 +29,38 @@ std::string describe(const cv::Mat& m) {
          " channel(s)";
 }
 
-cv::Mat read_image(const std::string& path, int flags, const std::string& what) {
+cv::Mat read_image(const std::string& path, detail::ImageDecode mode, const std::string& what) {
   check_readable_file(path, what);
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  // OpenCV picks its decoder by the file's content, not its name: a ".png" holding JPEG 2000
-  // reached OpenJPEG, which ran for more than 10 s on a fuzzed file. Only the formats the
-  // extension names reach OpenCV.
-  {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char magic[8] = {0};
-    in.read(reinterpret_cast<char*>(magic), 8);
-    const bool png = std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
-    const bool tiff = std::memcmp(magic, "II*\0", 4) == 0 || std::memcmp(magic, "MM\0*", 4) == 0;
-    const bool exr = std::memcmp(magic, "\x76\x2f\x31\x01", 4) == 0;
-    const bool jpeg = magic[0] == 0xff && magic[1] == 0xd8;  // colour images may be JPEG
-    const bool ok = ext == ".png"                       ? png
-                    : (ext == ".tif" || ext == ".tiff") ? tiff
-                    : ext == ".exr"                     ? exr
-                    : (ext == ".jpg" || ext == ".jpeg") ? jpeg
-                                                        : png || tiff || exr || jpeg;
-    if (!ok)
-      throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + ": its content is not a " +
-                                            (ext.empty() ? std::string("PNG, TIFF, EXR or JPEG") : ext.substr(1)) +
-                                            " image (the first bytes do not match)");
-  }
-  // OpenCV reads EXR only when this is set before its first use.
-  if (ext == ".exr") ::setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 0);
-  cv::Mat m;
+  // The decoder is picked by the file's first bytes, and they must match the extension
+  // where there is one (a ".png" holding JPEG 2000 once reached OpenJPEG through OpenCV,
+  // which ran for more than 10 s on a fuzzed file).
+  std::ifstream in(path, std::ios::binary);
+  unsigned char magic[8] = {0};
+  in.read(reinterpret_cast<char*>(magic), 8);
+  const bool png = std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
+  const bool tiff = std::memcmp(magic, "II*\0", 4) == 0 || std::memcmp(magic, "MM\0*", 4) == 0;
+  const bool exr = std::memcmp(magic, "\x76\x2f\x31\x01", 4) == 0;
+  const bool jpeg = magic[0] == 0xff && magic[1] == 0xd8;  // colour images may be JPEG
+  const bool ok = ext == ".png"                       ? png
+                  : (ext == ".tif" || ext == ".tiff") ? tiff
+                  : ext == ".exr"                     ? exr
+                  : (ext == ".jpg" || ext == ".jpeg") ? jpeg
+                                                      : png || tiff || exr || jpeg;
+  if (!ok)
+    throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + ": its content is not a " +
+                                          (ext.empty() ? std::string("PNG, TIFF, EXR or JPEG") : ext.substr(1)) +
+                                          " image (the first bytes do not match)");
+  const detail::ImageFormat format = png    ? detail::ImageFormat::kPng
+                                     : tiff ? detail::ImageFormat::kTiff
+                                     : exr  ? detail::ImageFormat::kExr
+                                            : detail::ImageFormat::kJpeg;
   try {
-    m = cv::imread(path, flags);
-  } catch (const cv::Exception& e) {
+    return detail::decode_image(path, format, mode);
+  } catch (const Error& e) {
     throw Error(ErrorKind::kBadInput, path + ": cannot decode " + what + ": " + e.what());
   }
-  if (m.empty())
-    throw Error(ErrorKind::kBadInput,
-                path + ": cannot decode " + what + " (not an image OpenCV can read, or truncated)");
-  return m;
 }
 
 }  // namespace
@@ -72,15 +68,12 @@ cv::Mat read_image(const std::string& path, int flags, const std::string& what) 
 namespace detail {
 
 void write_image(const std::string& path, const cv::Mat& image, const std::string& what) {
-  const std::string ext = std::filesystem::path(path).extension().string();
   std::vector<unsigned char> bytes;
-  bool ok = false;
   try {
-    ok = cv::imencode(ext.empty() ? ".png" : ext, image, bytes);
-  } catch (const cv::Exception&) {
-    ok = false;
+    bytes = encode_png(image);
+  } catch (const Error& e) {
+    throw Error(ErrorKind::kOutput, path + ": cannot encode the " + what + " (" + e.what() + ")");
   }
-  if (!ok) throw Error(ErrorKind::kOutput, path + ": cannot encode the " + what);
   write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
 }
 
@@ -89,7 +82,7 @@ void write_image(const std::string& path, const cv::Mat& image, const std::strin
 DepthImage load_depth_image(const std::string& path, double units_per_m) {
   if (!(units_per_m > 0))
     throw Error(ErrorKind::kUsage, "--depth-scale must be > 0 (units per metre), got " + std::to_string(units_per_m));
-  cv::Mat m = read_image(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, "depth image");
+  cv::Mat m = read_image(path, detail::ImageDecode::kNative, "depth image");
   if (m.channels() != 1)
     throw Error(ErrorKind::kBadInput,
                 path + ": expected a single-channel depth image (16-bit unsigned or 32-bit float), found " +
@@ -118,7 +111,7 @@ DepthImage load_depth_image(const std::string& path, double units_per_m) {
 }
 
 RgbImage load_rgb_image(const std::string& path) {
-  cv::Mat m = read_image(path, cv::IMREAD_COLOR, "colour image");
+  cv::Mat m = read_image(path, detail::ImageDecode::kColour8, "colour image");
   if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
   RgbImage out;
   out.width = m.cols;

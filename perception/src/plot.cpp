@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "graspga/core/atomic_file.hpp"

@@ -1,4 +1,4 @@
-// Depth images through OpenCV's decoders: the first byte picks PNG, TIFF or EXR; the depth
+// Depth images through the decoders (libpng, libtiff, OpenEXR): the first byte picks PNG, TIFF or EXR; the depth
 // image and the colour image readers both see the file.
 #include "fuzz_support.hpp"
 #include "graspga/perception/io.hpp"
