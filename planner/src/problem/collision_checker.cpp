@@ -13,7 +13,7 @@ struct CollisionChecker::Impl {
   // geometry in several threads is a data race (ThreadSanitizer found it). check() copies
   // them (the copy writes nothing shared) and moves the copies.
   std::vector<std::vector<fcl::CollisionObjectd>> link_objects;  // per link, per shape
-  std::unique_ptr<fcl::CollisionObjectd> object_proto, table_proto;
+  std::unique_ptr<fcl::CollisionObjectd> object_proto;
 };
 
 namespace {
@@ -73,8 +73,6 @@ CollisionChecker::CollisionChecker(const HandModel& hand, const TriangleMesh& me
   }
   if (impl_->object)
     impl_->object_proto = std::make_unique<fcl::CollisionObjectd>(impl_->object, fcl::Transform3d::Identity());
-  auto halfspace = std::make_shared<fcl::Halfspaced>(fcl::Vector3d(0, 0, 1), 0.0);  // solid below z = 0
-  impl_->table_proto = std::make_unique<fcl::CollisionObjectd>(halfspace, fcl::Transform3d::Identity());
 }
 
 CollisionChecker::~CollisionChecker() = default;
@@ -91,15 +89,17 @@ CollisionReport CollisionChecker::check(const HandState& state, bool self_collis
       objs[l][s].computeAABB();
     }
   const fcl::CollisionObjectd* object = impl_->object_proto.get();
-  const fcl::CollisionObjectd& table = *impl_->table_proto;
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
     bool hit = false;
-    for (const auto& o : objs[l]) {
-      if (object && collide(o, *object)) {
+    for (std::size_t s = 0; s < objs[l].size(); ++s) {
+      if (object && collide(objs[l][s], *object)) {
         r.object = true;
         hit = true;
       }
-      if (impl_->table && collide(o, table)) {
+      // The table: the shape's lowest point at or below z = 0, which is FCL's own half-space
+      // test (a box's support, a mesh's vertices) without the traversal of the mesh's BVH.
+      const CollisionShape& shape = hand.links[l].shapes[s];
+      if (impl_->table && shape_lowest_z(shape, state.X_OL[l] * shape.X_LS) <= 0) {
         r.table = true;
         hit = true;
       }

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Exact collision checks with FCL: hand link primitives against the object mesh (a BVH built
-/// once) and the table half-space z <= 0 in O, and link against link for self-collision.
+/// once) and the table half-space z <= 0 in O (each shape's lowest point, FCL's own test
+/// for a half-space), and link against link for self-collision.
 /// FCL types stay in the .cpp. The evaluator's grid test steers the search; this check is
 /// the authority for anything reported as collision-free.
 #include <memory>
