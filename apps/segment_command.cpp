@@ -173,18 +173,25 @@ std::vector<InputSpec> PerceptionOptions::view_specs() const {
   return out;
 }
 
+namespace {
+
+/// A pose as its 4 x 4 matrix, row by row.
+template <class Scalar>
+json matrix(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& X) {
+  json m = json::array();
+  for (int i = 0; i < 4; ++i) m.push_back(json::array({X(i, 0), X(i, 1), X(i, 2), X(i, 3)}));
+  return m;
+}
+
+}  // namespace
+
 nlohmann::json views_json(const Perceived& perceived) {
-  auto m4 = [](const Eigen::Isometry3d& X) {
-    json m = json::array();
-    for (int i = 0; i < 4; ++i) m.push_back(json::array({X(i, 0), X(i, 1), X(i, 2), X(i, 3)}));
-    return m;
-  };
   json views = json::array();
   for (const auto& v : perceived.views)
     views.push_back({{"path", v.name},
                      {"points", v.points},
-                     {"X_WC", m4(v.X_WC)},
-                     {"X_FC", m4(v.X_FC)},
+                     {"X_WC", matrix(v.X_WC)},
+                     {"X_FC", matrix(v.X_FC)},
                      {"overlap", v.overlap},
                      {"refined", v.refined},
                      {"constrained_directions", v.constrained_directions},
@@ -196,7 +203,7 @@ nlohmann::json views_json(const Perceived& perceived) {
                      {"residual_mm", v.residual_mm},
                      {"note", v.note}});
   return {{"frame", "F: the first view's camera frame; X_WF is its pose in the poses' world"},
-          {"X_WF", m4(perceived.X_WF)},
+          {"X_WF", matrix(perceived.X_WF)},
           {"fusion_ms", perceived.fusion_ms},
           {"views", views}};
 }
@@ -253,12 +260,6 @@ std::vector<std::string> input_files(const PerceptionOptions& po, std::vector<st
 namespace {
 
 json vec(const Eigen::Vector3f& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json matrix(const Eigen::Isometry3f& X) {
-  json m = json::array();
-  for (int i = 0; i < 4; ++i) m.push_back(json::array({X(i, 0), X(i, 1), X(i, 2), X(i, 3)}));
-  return m;
-}
 
 }  // namespace
 

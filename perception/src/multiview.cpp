@@ -62,6 +62,18 @@ bool line_numbers(const std::string& line, std::vector<double>& out) {
   return true;
 }
 
+/// Calls f(line, its 1-based number) for each line of `text` that is neither blank nor a
+/// '#' comment.
+template <class F>
+void for_each_data_line(const std::string& text, F&& f) {
+  std::istringstream s(text);
+  std::string line;
+  for (int n = 1; std::getline(s, line); ++n) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') f(line, n);
+  }
+}
+
 bool is_yaml(const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
   return ext == ".yaml" || ext == ".yml";
@@ -110,36 +122,27 @@ struct TumPose {
 /// The poses of a TUM trajectory; `path` is refused if a line is not 8 numbers.
 std::vector<TumPose> read_tum(const std::string& path, const std::string& text) {
   std::vector<TumPose> out;
-  std::istringstream s(text);
-  std::string line;
   std::vector<double> v;
-  for (int n = 1; std::getline(s, line); ++n) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  for_each_data_line(text, [&](const std::string& line, int n) {
     const std::string where = path + ":" + std::to_string(n);
     if (!line_numbers(line, v) || v.size() != 8)
       bad(where,
           "expected 'timestamp tx ty tz qx qy qz qw' (TUM RGB-D trajectory), found '" + line.substr(0, 60) + "'");
     out.push_back({v[0], pose_from_quaternion({v[1], v[2], v[3]}, v[7], v[4], v[5], v[6], where)});
-  }
+  });
   return out;
 }
 
 /// A file of 16 numbers: a 4 x 4 matrix, row-major.
 Eigen::Isometry3d pose_from_matrix_text(const std::string& path) {
-  const std::string text = read_small_text(path, "pose file");
-  std::istringstream s(text);
-  std::string line;
   std::vector<double> all, v;
-  for (int n = 1; std::getline(s, line); ++n) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+  for_each_data_line(read_small_text(path, "pose file"), [&](const std::string& line, int n) {
     std::string cleaned = line;
     std::replace(cleaned.begin(), cleaned.end(), ',', ' ');
     if (!line_numbers(cleaned, v))
       bad(path + ":" + std::to_string(n), "expected numbers, found '" + line.substr(0, 60) + "'");
     all.insert(all.end(), v.begin(), v.end());
-  }
+  });
   if (all.size() != 16)
     bad(path,
         "expected a 4 x 4 camera pose X_WC (16 numbers, row-major), found " + std::to_string(all.size()) + " numbers");
@@ -403,14 +406,20 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
     T.translation() = c - T.linear() * c + static_cast<float>(x) * e1 + static_cast<float>(y) * e2;
     return T;
   };
-  auto conflicts = [&](const Eigen::Isometry3f& T) {
-    int count = 0;
+  // f(free space, a point in that view's camera frame) summed over the pairs of views: view
+  // k's points (moved by T) in every earlier view, and theirs in view k.
+  auto over_pairs = [&](const Eigen::Isometry3f& T, auto&& f) {
+    double sum = 0;
     const Eigen::Isometry3f X_CkF = (T * X_FC).inverse();
     for (std::size_t j = 0; j < k; ++j) {
-      for (const auto& p : mine) count += seen[j].seen_through(X_CF[j] * (T * p), kTol);
-      for (const auto& q : others[j]) count += own.seen_through(X_CkF * q, kTol);
+      for (const auto& p : mine) sum += f(seen[j], X_CF[j] * (T * p));
+      for (const auto& q : others[j]) sum += f(own, X_CkF * q);
     }
-    return count;
+    return sum;
+  };
+  auto conflicts = [&](const Eigen::Isometry3f& T) {
+    return static_cast<int>(
+        over_pairs(T, [&](const FreeSpace& fs, const Eigen::Vector3f& p) { return fs.seen_through(p, kTol) ? 1 : 0; }));
   };
   struct Cand {
     double x, y, yaw;
@@ -455,14 +464,9 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
     // Last, how far points lie in front of the other view's surface (beyond 1 mm, at most
     // 1 cm each), summed: smooth where the count is flat, its least is the pose.
     auto hinge = [&](const Eigen::Isometry3f& T) {
-      double sum = 0;
-      const Eigen::Isometry3f X_CkF = (T * X_FC).inverse();
-      auto add = [&sum](float c) { sum += std::min(0.01, std::max(0.0, static_cast<double>(c) - 0.001)); };
-      for (std::size_t j = 0; j < k; ++j) {
-        for (const auto& p : mine) add(seen[j].clearance(X_CF[j] * (T * p)));
-        for (const auto& q : others[j]) add(own.clearance(X_CkF * q));
-      }
-      return sum;
+      return over_pairs(T, [](const FreeSpace& fs, const Eigen::Vector3f& p) {
+        return std::min(0.01, std::max(0.0, static_cast<double>(fs.clearance(p)) - 0.001));
+      });
     };
     double best = hinge(pose(fine.x, fine.y, fine.yaw));
     const double step = R / 100, astep = A / 16;
@@ -504,6 +508,13 @@ bool looked_at(const std::vector<Eigen::Isometry3d>& X_FC, Eigen::Vector3d& c) {
   if (es.eigenvalues()(0) < 0.02 * static_cast<double>(X_FC.size())) return false;  // axes within ~8 deg
   c = A.ldlt().solve(b);
   return c.allFinite() && c.z() > 0;
+}
+
+/// ViewReport's correction: how far D (F to F) moves the point the views look at, and by
+/// what angle it turns.
+void set_correction(ViewReport& r, const Eigen::Isometry3d& D, const Eigen::Vector3d& centre) {
+  r.correction_mm = 1000.0 * (D * centre - centre).norm();
+  r.correction_deg = Eigen::AngleAxisd(D.linear()).angle() * 180.0 / M_PI;
 }
 
 std::string fixed(double v, int digits) {
@@ -652,6 +663,7 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
   std::vector<std::vector<Eigen::Vector3f>> objects_F(n);  // each view's object points, in F as placed
   for (std::size_t k = 0; k < n; ++k) {
     ViewReport& r = f.views[k];
+    bool objects_placed = false;  // objects_F[k] already holds this view's points at X_FC
     r.name = names[k];
     r.X_WC = X_WC[k];
     if (views[k].kind == InputKind::kMesh)
@@ -690,8 +702,7 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
         const Eigen::Matrix4f T = point_to_plane(*moving, *target, tree, params, constrained, converged);
         r.constrained_directions = constrained;
         const Eigen::Isometry3d D(T.cast<double>());
-        r.correction_mm = 1000.0 * (D * centre - centre).norm();  // where the views look, not at the camera
-        r.correction_deg = Eigen::AngleAxisd(D.linear()).angle() * 180.0 / M_PI;
+        set_correction(r, D, centre);  // where the views look, not at the camera
         const Agreement after = agreement(*src, T, *target, tree, params.overlap_distance_m);
         if (!converged || !T.allFinite()) {
           r.note = "the registration did not converge: the given pose is used";
@@ -710,9 +721,10 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
         // what each view saw empty places the other: the slide and turn along the table that
         // puts fewest points of one view where another saw through.
         if (r.refined && have_plane && own.known()) {
-          const std::vector<Eigen::Vector3f> mine =
-              object_points(views[k].cloud, X_FC.cast<float>(), centre.cast<float>(), radius, plane_n, plane_d,
-                            params.silhouette_points);
+          objects_F[k] = object_points(views[k].cloud, X_FC.cast<float>(), centre.cast<float>(), radius, plane_n,
+                                       plane_d, params.silhouette_points);
+          objects_placed = true;
+          const std::vector<Eigen::Vector3f>& mine = objects_F[k];
           bool others = false;
           for (std::size_t j = 0; j < k; ++j) others = others || !objects_F[j].empty();
           if (mine.size() >= 50 && others) {
@@ -721,11 +733,10 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
             r.conflicts_before = sr.before;
             r.conflicts_after = sr.after;
             if (sr.applied) {
+              objects_placed = false;  // placed again below, at the new pose
               X_FC = sr.T.cast<double>() * X_FC;
               pcl::transformPointCloudWithNormals(*src, *src, sr.T.matrix());
-              const Eigen::Isometry3d D = X_FC * X_FC_given[k].inverse();
-              r.correction_mm = 1000.0 * (D * centre - centre).norm();
-              r.correction_deg = Eigen::AngleAxisd(D.linear()).angle() * 180.0 / M_PI;
+              set_correction(r, X_FC * X_FC_given[k].inverse(), centre);
               r.residual_mm =
                   agreement(*src, Eigen::Matrix4f::Identity(), *target, tree, params.overlap_distance_m).rms_mm;
             }
@@ -738,7 +749,7 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
     }
     r.X_FC = X_FC;
     *target += *src;
-    if (have_plane)
+    if (have_plane && !objects_placed)
       objects_F[k] = object_points(views[k].cloud, X_FC.cast<float>(), centre.cast<float>(), radius, plane_n, plane_d,
                                    params.silhouette_points);
     seen.push_back(std::move(own));

@@ -23,6 +23,14 @@ constexpr int kW = 37, kH = 23;  // odd sides: rows are not multiples of anythin
 
 std::uint16_t depth_mm(int u, int v) { return static_cast<std::uint16_t>(400 + 1500 * u + 37 * v); }  // to 55k
 
+/// depth_mm in metres, row by row.
+std::vector<float> depth_m() {
+  std::vector<float> z(kW * kH);
+  for (int v = 0; v < kH; ++v)
+    for (int u = 0; u < kW; ++u) z[v * kW + u] = depth_mm(u, v) / 1000.f;
+  return z;
+}
+
 void write_tiff(const std::string& path, int bits, int format, bool tiled) {
   TIFF* t = TIFFOpen(path.c_str(), "w");
   ASSERT_NE(t, nullptr);
@@ -80,9 +88,7 @@ TEST(ImageFormats, DepthFromPngTiffAndExrWrittenByTheirOwnLibraries) {
   DepthImage d;
   d.width = kW;
   d.height = kH;
-  d.depth_m.resize(kW * kH);
-  for (int v = 0; v < kH; ++v)
-    for (int u = 0; u < kW; ++u) d.depth_m[v * kW + u] = depth_mm(u, v) / 1000.f;
+  d.depth_m = depth_m();
   save_depth_png_mm(dir + "/d.png", d);
   expect_depth(load_depth_image(dir + "/d.png"), "png");
   write_tiff(dir + "/strips16.tif", 16, SAMPLEFORMAT_UINT, false);
@@ -94,9 +100,7 @@ TEST(ImageFormats, DepthFromPngTiffAndExrWrittenByTheirOwnLibraries) {
   {  // a float EXR with one channel Z, its data window not at the origin
     Imf::Header header(Imath::Box2i({0, 0}, {kW + 9, kH + 9}), Imath::Box2i({5, 7}, {5 + kW - 1, 7 + kH - 1}));
     header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-    std::vector<float> z(kW * kH);
-    for (int v = 0; v < kH; ++v)
-      for (int u = 0; u < kW; ++u) z[v * kW + u] = depth_mm(u, v) / 1000.f;
+    std::vector<float> z = depth_m();
     Imf::OutputFile out((dir + "/z.exr").c_str(), header);
     Imf::FrameBuffer fb;
     fb.insert("Z", Imf::Slice::Make(Imf::FLOAT, z.data(), header.dataWindow(), sizeof(float), sizeof(float) * kW));
