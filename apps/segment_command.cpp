@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "graspga/core/atomic_file.hpp"
@@ -174,6 +175,12 @@ std::vector<InputSpec> PerceptionOptions::view_specs() const {
 }
 
 namespace {
+
+std::string decimals(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
 
 /// A pose as its 4 x 4 matrix, row by row.
 template <class Scalar>
@@ -416,8 +423,8 @@ void print_perception(const Perceived& perceived, bool quiet) {
       std::cout << "  view " << k << " " << v.name << ": " << v.points << " points";
       if (k > 0)
         std::cout << std::fixed << std::setprecision(1) << ", overlap " << 100 * v.overlap << "%, "
-                  << (v.refined ? "refined by " + std::to_string(v.correction_mm).substr(0, 4) + " mm " +
-                                      std::to_string(v.correction_deg).substr(0, 4) + " deg"
+                  << (v.refined ? "refined by " + decimals(v.correction_mm, 1) + " mm " +
+                                      decimals(v.correction_deg, 2) + " deg"
                                 : std::string("pose as given"))
                   << ", residual " << v.residual_mm << " mm (given pose " << v.residual_before_mm << " mm)"
                   << std::defaultfloat;
