@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -507,16 +508,31 @@ nlohmann::json write_plan_outputs(OutputFolder& out, const PlanProducts& product
   const GraspProblem& problem = *products.problem;
   const PlanRun run{products.perception, products.params, products.perceived, *products.model, problem, result};
   json j = products.grasps;
-  write_file_atomically(out_path("convergence.csv"), convergence_csv(result.search));
-  save_convergence_plot(out_path("convergence.png"), result.search, problem.hand().name);
-  save_scene_ply(out_path("scene.ply"), run);
+  // The names first, in this order (OutputFolder records each as it is named; not from two
+  // threads), then the files: scene.ply and the picture on a second thread beside the page
+  // and the convergence plot (each writes only its own file; 90 ms -> 65 ms on a 640 x 480
+  // frame).
+  const std::string csv_path = out_path("convergence.csv"), plot_path = out_path("convergence.png"),
+                    ply_path = out_path("scene.ply");
   const LoadedInput& input = products.perceived.input;
   const bool overlay = input.cloud.organized() && input.intrinsics && !result.grasps.empty();
-  if (overlay)
-    save_overlay(out_path("overlay.png"), run);
-  else
-    save_view(out_path("view.png"), run);
-  save_plan_page(out_path("view.html"), run, j);
+  const std::string picture_path = out_path(overlay ? "overlay.png" : "view.png"), page_path = out_path("view.html");
+  auto second = std::async(std::launch::async, [&] {
+    save_scene_ply(ply_path, run);
+    if (overlay)
+      save_overlay(picture_path, run);
+    else
+      save_view(picture_path, run);
+  });
+  try {
+    write_file_atomically(csv_path, convergence_csv(result.search));
+    save_convergence_plot(plot_path, result.search, problem.hand().name);
+    save_plan_page(page_path, run, j);
+  } catch (...) {
+    second.wait();  // its references are to this frame
+    throw;
+  }
+  second.get();  // rethrows its error, if any
   const auto t7 = Clock::now();
   j["timings_ms"] = products.timings(ms(t6, t7), ms(t0, t7));
   write_file_atomically(out_path("grasps.json"), j.dump(2) + '\n');

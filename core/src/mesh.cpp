@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -116,15 +117,25 @@ void save_ply(const std::string& path, const TriangleMesh& m) {
       << "\nproperty float x\nproperty float y\nproperty float z\n";
   if (colours) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out << "element face " << m.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  // The body gathered in memory and written at once (one stream write per field cost
+  // 30 ms on a 640 x 480 scene).
+  const std::size_t vertex_bytes = 3 * sizeof(float) + (colours ? 3 : 0), face_bytes = 1 + 3 * sizeof(int);
+  std::string body(m.vertices.size() * vertex_bytes + m.triangles.size() * face_bytes, '\0');
+  char* at = body.data();
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
-    out.write(reinterpret_cast<const char*>(m.vertices[i].data()), 3 * sizeof(float));
-    if (colours) out.write(reinterpret_cast<const char*>(m.vertex_colors[i].data()), 3);
+    std::memcpy(at, m.vertices[i].data(), 3 * sizeof(float));
+    at += 3 * sizeof(float);
+    if (colours) {
+      std::memcpy(at, m.vertex_colors[i].data(), 3);
+      at += 3;
+    }
   }
   for (const auto& t : m.triangles) {
-    const std::uint8_t three = 3;
-    out.write(reinterpret_cast<const char*>(&three), 1);
-    out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(int));
+    *at++ = 3;
+    std::memcpy(at, t.data(), 3 * sizeof(int));
+    at += 3 * sizeof(int);
   }
+  out.write(body.data(), static_cast<std::streamsize>(body.size()));
   out.close();
   if (!out) throw Error(ErrorKind::kOutput, path + ": cannot write (writing failed: is the disk full?)");
   file.commit();
