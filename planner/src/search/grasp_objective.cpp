@@ -1,6 +1,7 @@
 #include "graspga/planner/search/grasp_objective.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -45,15 +46,20 @@ struct GraspObjective::Pool {
   std::size_t count = 0;
   Candidate* out = nullptr;
 
+  /// Takes chunks of the batch until none is left. Which thread evaluates a candidate does
+  /// not matter: an evaluation depends on its genes only (the workspace is scratch) and goes
+  /// to its own slot, so the results are the same for any thread count and any timing; taken
+  /// in chunks, a slice of costly (non-colliding) candidates does not keep the others waiting.
   void slice(int t) {
-    const std::size_t T = ws.size();
     const std::size_t D = ev->space().dimension();
-    const std::size_t begin = count * static_cast<std::size_t>(t) / T,
-                      end = count * static_cast<std::size_t>(t + 1) / T;
     const EvalExtras x = extras();
-    for (std::size_t k = begin; k < end; ++k)
-      fill(ev->evaluate(genes + k * D, ws[static_cast<std::size_t>(t)], x), out[k]);
+    EvalWorkspace& w = ws[static_cast<std::size_t>(t)];
+    for (std::size_t begin = next.fetch_add(kChunk); begin < count; begin = next.fetch_add(kChunk))
+      for (std::size_t k = begin, end = std::min(count, begin + kChunk); k < end; ++k)
+        fill(ev->evaluate(genes + k * D, w, x), out[k]);
   }
+  static constexpr std::size_t kChunk = 4;
+  std::atomic<std::size_t> next{0};
 
   void worker(int t) {
     std::uint64_t seen = 0;
@@ -83,6 +89,7 @@ struct GraspObjective::Pool {
     {
       std::lock_guard<std::mutex> lock(m);
       pending = static_cast<int>(workers.size());
+      next = 0;
       ++round;
     }
     start.notify_all();
