@@ -1,6 +1,7 @@
 #include "graspga/planner/problem/object_fields.hpp"
 
 #include <algorithm>
+#include <future>
 #include <cmath>
 #include <limits>
 
@@ -411,50 +412,76 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
   // Band cells: every triangle within d(centre) + sqrt(3) h of the centre can be the nearest
   // to some point of the cell (|p - centre| <= sqrt(3) h / 2), and no other can.
   const float slack = std::sqrt(3.f) * h;
-  cand_start_.assign(spec_.size() + 1, 0);
-  std::vector<std::int32_t> stamp(tri_.size(), -1);
-  std::vector<std::pair<float, std::int32_t>> found;
-  for (std::size_t k = 0; k < spec_.size(); ++k) {
-    cand_start_[k + 1] = cand_start_[k];
-    const Eigen::Vector3i c(static_cast<int>(k % static_cast<std::size_t>(spec_.dims.x())),
-                            static_cast<int>((k / static_cast<std::size_t>(spec_.dims.x())) % spec_.dims.y()),
-                            static_cast<int>(k / (static_cast<std::size_t>(spec_.dims.x()) * spec_.dims.y())));
-    // The transform's distance (to the nearest seed cell, in cells) is within a cell of the
-    // centre's distance to its seed: far cells are skipped without a triangle test.
-    if (std::sqrt(f[k]) * h > band + 2 * h) continue;
-    const Eigen::Vector3f centre = spec_.centre(c);
-    float d2 = 0;
-    on_triangle(centre, cell_tri_[k], d2);
-    const float upper = std::sqrt(d2);  // a triangle's distance: at least the nearest one's
-    if (upper > band) continue;
-    const float r = upper + slack;
-    const Eigen::Vector3i a = bucket_of(centre - Eigen::Vector3f::Constant(r));
-    const Eigen::Vector3i b = bucket_of(centre + Eigen::Vector3f::Constant(r));
-    found.clear();
-    float best = kInf;
-    for (int z = a.z(); z <= b.z(); ++z)
-      for (int y = a.y(); y <= b.y(); ++y)
-        for (int x = a.x(); x <= b.x(); ++x) {
-          const std::size_t bk = buckets.linear({x, y, z});
-          for (std::int32_t j = b_start[bk]; j < b_start[bk + 1]; ++j) {
-            const std::int32_t t = b_tri[static_cast<std::size_t>(j)];
-            if (stamp[static_cast<std::size_t>(t)] == static_cast<std::int32_t>(k)) continue;
-            stamp[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(k);
-            float td2 = 0;
-            on_triangle(centre, t, td2);
-            const float d = std::sqrt(td2);
-            if (d > r) continue;
-            found.emplace_back(d, t);
-            best = std::min(best, d);
+  // The cells in two halves, the second on another thread: each half's candidates are its
+  // own, concatenated in cell order afterwards (the same field as one pass over the cells).
+  auto near_surface = [&](std::size_t k) { return std::sqrt(f[k]) * h <= band + 2 * h; };
+  struct Part {
+    std::vector<std::int32_t> count, cand;
+    std::vector<float> cand_d;
+  };
+  auto band_cells = [&](std::size_t k0, std::size_t k1, Part& out) {
+    out.count.assign(k1 - k0, 0);
+    std::vector<std::int32_t> stamp(tri_.size(), -1);
+    std::vector<std::pair<float, std::int32_t>> found;
+    for (std::size_t k = k0; k < k1; ++k) {
+      const Eigen::Vector3i c(static_cast<int>(k % static_cast<std::size_t>(spec_.dims.x())),
+                              static_cast<int>((k / static_cast<std::size_t>(spec_.dims.x())) % spec_.dims.y()),
+                              static_cast<int>(k / (static_cast<std::size_t>(spec_.dims.x()) * spec_.dims.y())));
+      // The transform's distance (to the nearest seed cell, in cells) is within a cell of the
+      // centre's distance to its seed: far cells are skipped without a triangle test.
+      if (!near_surface(k)) continue;
+      const Eigen::Vector3f centre = spec_.centre(c);
+      float d2 = 0;
+      on_triangle(centre, cell_tri_[k], d2);
+      const float upper = std::sqrt(d2);  // a triangle's distance: at least the nearest one's
+      if (upper > band) continue;
+      const float r = upper + slack;
+      const Eigen::Vector3i a = bucket_of(centre - Eigen::Vector3f::Constant(r));
+      const Eigen::Vector3i b = bucket_of(centre + Eigen::Vector3f::Constant(r));
+      found.clear();
+      float best = kInf;
+      for (int z = a.z(); z <= b.z(); ++z)
+        for (int y = a.y(); y <= b.y(); ++y)
+          for (int x = a.x(); x <= b.x(); ++x) {
+            const std::size_t bk = buckets.linear({x, y, z});
+            for (std::int32_t j = b_start[bk]; j < b_start[bk + 1]; ++j) {
+              const std::int32_t t = b_tri[static_cast<std::size_t>(j)];
+              if (stamp[static_cast<std::size_t>(t)] == static_cast<std::int32_t>(k)) continue;
+              stamp[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(k);
+              float td2 = 0;
+              on_triangle(centre, t, td2);
+              const float d = std::sqrt(td2);
+              if (d > r) continue;
+              found.emplace_back(d, t);
+              best = std::min(best, d);
+            }
           }
-        }
-    std::sort(found.begin(), found.end());  // nearest first: a query's search ends sooner
-    for (const auto& [d, t] : found) {
-      if (d > best + slack + 1e-6f) break;
-      cand_.push_back(t);
-      cand_d_.push_back(d);
-      ++cand_start_[k + 1];
+      std::sort(found.begin(), found.end());  // nearest first: a query's search ends sooner
+      for (const auto& [d, t] : found) {
+        if (d > best + slack + 1e-6f) break;
+        out.cand.push_back(t);
+        out.cand_d.push_back(d);
+        ++out.count[k - k0];
+      }
     }
+  };
+  // Split where half the cells near the surface (those the loop does not skip) lie before.
+  const std::size_t cells = spec_.size();
+  std::size_t near = 0, half = 0;
+  for (std::size_t k = 0; k < cells; ++k) near += near_surface(k);
+  for (std::size_t seen = 0; half < cells && 2 * seen < near; ++half) seen += near_surface(half);
+  Part first, second;
+  auto other = std::async(std::launch::async, [&] { band_cells(half, cells, second); });
+  band_cells(0, half, first);
+  other.get();
+  cand_start_.assign(cells + 1, 0);
+  for (std::size_t k = 0; k < cells; ++k)
+    cand_start_[k + 1] = cand_start_[k] + (k < half ? first.count[k] : second.count[k - half]);
+  cand_.reserve(first.cand.size() + second.cand.size());
+  cand_d_.reserve(cand_.capacity());
+  for (const Part* part : {&first, &second}) {
+    cand_.insert(cand_.end(), part->cand.begin(), part->cand.end());
+    cand_d_.insert(cand_d_.end(), part->cand_d.begin(), part->cand_d.end());
   }
 }
 
