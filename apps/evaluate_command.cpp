@@ -50,6 +50,16 @@ void add_evaluate_command(CLI::App& app, EvaluateOptions& o) {
                   "multi-view: sigma of its rotation error about each axis, degrees")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--arm-noise-mm", o.arm_noise_mm,
+                  "multi-view: sigma of each view's own translation error per axis (the arm's), mm")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--arm-noise-deg", o.arm_noise_deg, "multi-view: sigma of each view's own rotation error, degrees")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  cmd->add_flag("!--no-refine", b.fusion.refine,
+                "multi-view: fuse the views at their given poses (no registration): with --pose-noise-mm 0 "
+                "--pose-noise-deg 0 --arm-noise-mm 0 --arm-noise-deg 0, what perfect poses would give");
   // The planner's options, less those each configuration sets (objective, ranking) and the
   // one grasp judged per plan.
   CliBinder binder(*cmd, {"objective", "rank-by", "top"});
@@ -76,6 +86,8 @@ int run_evaluate(EvaluateOptions& o) {
   b.seed = o.params.search.seed;
   b.multi_view.calibration_m = o.pose_noise_mm / 1000.0;
   b.multi_view.calibration_deg = o.pose_noise_deg;
+  b.multi_view.per_view_m = o.arm_noise_mm / 1000.0;
+  b.multi_view.per_view_deg = o.arm_noise_deg;
   b.mesh = parse_mesh_method(o.mesh);
   o.params.search.threads = o.params.search.thread_count();
   std::vector<BenchmarkConfig> configs;

@@ -22,6 +22,7 @@ struct EvaluateOptions {
   bool quiet = false;
   bool pictures = false;
   double pose_noise_mm = 2.0, pose_noise_deg = 0.5;  ///< multi-view: the given poses' error (sigma per axis)
+  double arm_noise_mm = 0.5, arm_noise_deg = 0.1;    ///< multi-view: each view's own pose error (sigma per axis)
 };
 
 void add_evaluate_command(CLI::App& app, EvaluateOptions& o);

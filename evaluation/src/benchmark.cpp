@@ -157,7 +157,7 @@ JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pos
     spec.X_WC = poses.X_WC_true[0];  // the output frame: the first view's camera
     const auto t_seg = Clock::now();
     try {
-      FusedInput fused = fuse_views(std::move(views), poses.X_WC_given, names, FusionParams{});
+      FusedInput fused = fuse_views(std::move(views), poses.X_WC_given, names, bp.fusion);
       Scene scene = segment_scene(fused.input.cloud, {});
       for (auto& o : scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);
       s.model = build_object_model(scene.objects.at(choose_target(scene, fused.input.cloud, {})), scene.plane, recon,

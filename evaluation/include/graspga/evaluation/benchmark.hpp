@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "graspga/evaluation/scenegen.hpp"
+#include "graspga/perception/multiview.hpp"
 #include "graspga/planner/plan/params.hpp"
 #include "graspga/reconstruction/object_model.hpp"
 
@@ -36,6 +37,7 @@ struct BenchmarkParams {
   /// table (scenegen::multi_view_poses, with its pose noise), refined and fused (fuse_views).
   int views_per_scene = 1;
   scenegen::MultiViewParams multi_view;
+  FusionParams fusion;  ///< how the views are registered and fused
   /// Scenes and planner: the scene of (pose, view) is seeded from seed + pose and view.
   std::uint64_t seed = 1;
   MeshMethod mesh = ReconstructionParams{}.mesh;
