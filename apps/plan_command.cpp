@@ -38,6 +38,11 @@ void add_plan_command(CLI::App& app, PlanOptions& o) {
       ->capture_default_str();
   CliBinder binder(*cmd);
   visit(binder, o.params);
+  cmd->add_option("--frame", o.perception.frame,
+                  "several views: the frame of the poses in grasps.json and of scene.ply: camera (the first view's "
+                  "camera frame; the *_world poses beside them) or world (the views' world W, the poses' frame)")
+      ->check(CLI::IsMember({"camera", "world"}))
+      ->capture_default_str();
   cmd->add_option("--out", o.out, "output folder (created)")->capture_default_str();
   cmd->add_flag("-q,--quiet", o.quiet, "no progress bar, no summary");
   cmd->add_flag("--paper", o.paper,
@@ -111,9 +116,12 @@ struct PlanRun {
 /// A contact farther than this from every observed point lies on inferred surface.
 constexpr double kObservedWithinM = 0.01;
 
+/// One reported grasp. Poses in O, and in the output frame: the camera frame C (F with
+/// several views; then, with X_WF, also in W as *_world) or, when `world`, in W only.
 json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGrasp& c, std::size_t rank,
-                double friction, const Eigen::Isometry3d* X_WF) {
-  const Eigen::Isometry3d X_CO = model.X_CO.cast<double>();
+                double friction, const Eigen::Isometry3d* X_WF, bool world) {
+  const Eigen::Isometry3d X_out_O = world ? *X_WF * model.X_CO.cast<double>() : model.X_CO.cast<double>();
+  const std::string in = world ? "_world" : "_camera";
   std::vector<Eigen::Vector3d> contact_points;
   for (const auto& gc : c.closed.contacts) contact_points.push_back(gc.p_O);
   const std::vector<double> to_seen = distance_to_observed_O(model, contact_points);
@@ -146,7 +154,7 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
   json g = {{"rank", rank},
             {"q_mm", p.q_mm},
             {"collision_free", true},  // select_pregrasps reports only what FCL passed
-            {"pose_camera", pose_json(X_CO * p.X_OB)},
+            {"pose" + in, pose_json(X_out_O * p.X_OB)},
             {"pose_object", pose_json(p.X_OB)},
             {"genes", p.genes},
             {"eigengrasp_amplitudes", amps},
@@ -154,10 +162,10 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
             {"joint_values", joints},
             {"contacts", contacts},
             {"execution",
-             {{"start_pose_camera", pose_json(X_CO * c.start.X_OB)},
+             {{"start_pose" + in, pose_json(X_out_O * c.start.X_OB)},
               {"start_pose_object", pose_json(c.start.X_OB)},
               {"start_dof_values", sdofs},
-              {"approach_direction_camera", vec3(X_CO.linear() * c.start.approach_O)},
+              {"approach_direction" + in, vec3(X_out_O.linear() * c.start.approach_O)},
               {"approach_direction_object", vec3(c.start.approach_O)},
               {"standoff_m", c.start.distance_m},
               {"start_clear_of_model", c.start.clear},
@@ -165,7 +173,7 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
               {"refined_steps", c.refined_steps},
               {"approach_travelled_m", c.closed.approach_m}}},
             {"closed_grasp",
-             {{"pose_camera", pose_json(X_CO * c.closed.X_OB)},
+             {{"pose" + in, pose_json(X_out_O * c.closed.X_OB)},
               {"pose_object", pose_json(c.closed.X_OB)},
               {"dof_values", cdofs},
               {"joint_values", cjoints},
@@ -179,10 +187,11 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
               {"contacts_on_observed", static_cast<int>(to_seen.size()) - on_inferred},
               {"contacts_on_inferred", on_inferred},
               {"farthest_contact_from_observed_m", to_seen.empty() ? json(nullptr) : json(farthest)}}}};
-  if (X_WF) {  // several views with their poses: the same poses in their world too
-    g["pose_world"] = pose_json(*X_WF * X_CO * p.X_OB);
-    g["execution"]["start_pose_world"] = pose_json(*X_WF * X_CO * c.start.X_OB);
-    g["closed_grasp"]["pose_world"] = pose_json(*X_WF * X_CO * c.closed.X_OB);
+  if (X_WF && !world) {  // several views with their poses: the same poses in their world too
+    g["pose_world"] = pose_json(*X_WF * X_out_O * p.X_OB);
+    g["execution"]["start_pose_world"] = pose_json(*X_WF * X_out_O * c.start.X_OB);
+    g["execution"]["approach_direction_world"] = vec3(X_WF->linear() * X_out_O.linear() * c.start.approach_O);
+    g["closed_grasp"]["pose_world"] = pose_json(*X_WF * X_out_O * c.closed.X_OB);
   }
   return g;
 }
@@ -194,10 +203,14 @@ json grasps_json(const PlanRun& run) {
   const LoadedInput& input = run.perceived.input;
   const Eigen::Isometry3d X_CO = run.model.X_CO.cast<double>();
   const InputSpec& spec = run.perception.input;
+  const bool world = run.perception.world_frame() && !run.perceived.views.empty();
+  const Eigen::Isometry3d& X_WF = run.perceived.X_WF;
   json j;
   j["schema"] = "graspga.grasps/1";
   j["units"] = "metres and radians; Q and per-contact terms in millimetres (the paper's convention)";
   j["frames"] = {
+      {"output", world ? "world: every pose and direction in the views' world W (the poses' frame; *_world keys)"
+                       : "camera: poses and directions in C (*_camera keys)"},
       {"camera", !run.perceived.views.empty()
                      ? "the first view's camera optical frame C (x right, y down, z forward); *_world: the same in "
                        "the views' world W (X_WF in input.multi_view)"
@@ -222,7 +235,7 @@ json grasps_json(const PlanRun& run) {
                   {"escalated", r.escalated}};
   const ObjectGeometry& object = run.problem.object();
   j["object"] = {{"id", run.perceived.target},
-                 {"X_CO", pose_json(X_CO)},
+                 {world ? "X_WO" : "X_CO", pose_json(world ? X_WF * X_CO : X_CO)},
                  {"extent_O_m", vec3(object.extent_O_m)},
                  {"radius_m", object.radius_m},
                  {"points", run.model.points_C.size()},
@@ -231,9 +244,16 @@ json grasps_json(const PlanRun& run) {
                  {"free_space", run.model.free_space},
                  {"mesh_triangles", run.model.mesh_C.triangles.size()}};
   const Plane& plane = run.perceived.scene.plane;
-  j["table_plane_C"] = run.perceived.scene.has_table
-                           ? json::array({plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d})
-                           : json(nullptr);
+  if (world) {  // n_W . x + d_W = 0 with n_W = R_WF n_C, d_W = d - n_W . p_WF
+    const Eigen::Vector3d n_W = X_WF.linear() * plane.normal_C.cast<double>();
+    j["table_plane_W"] = run.perceived.scene.has_table
+                             ? json::array({n_W.x(), n_W.y(), n_W.z(), plane.d - n_W.dot(X_WF.translation())})
+                             : json(nullptr);
+  } else {
+    j["table_plane_C"] = run.perceived.scene.has_table
+                             ? json::array({plane.normal_C.x(), plane.normal_C.y(), plane.normal_C.z(), plane.d})
+                             : json(nullptr);
+  }
   const ObjectSegment& target = run.perceived.scene.objects[static_cast<std::size_t>(run.perceived.target)];
   j["segmentation"] = {{"plane", run.perceived.scene.plane_report},
                        {"has_table", run.perceived.scene.has_table},
@@ -244,7 +264,7 @@ json grasps_json(const PlanRun& run) {
   j["pregrasps"] = json::array();
   for (std::size_t rank = 0; rank < r.grasps.size(); ++rank)
     j["pregrasps"].push_back(grasp_json(hand, run.model, r.grasps[rank], rank, run.params.problem.friction,
-                                        run.perceived.views.empty() ? nullptr : &run.perceived.X_WF));
+                                        run.perceived.views.empty() ? nullptr : &run.perceived.X_WF, world));
   j["verification"] = {{"candidates_examined", r.selection.candidates},
                        {"rejected_by_fcl", r.selection.rejected_by_fcl},
                        {"rejected_by_max_q", r.selection.rejected_by_q},
@@ -287,11 +307,12 @@ void save_convergence_plot(const std::string& path, const OptimizerResult& resul
 }
 
 /// scene.ply: the cloud (grey, or its colours), the object mesh (blue), the hand at the best
-/// grasp's start (orange) and closed (green), all in the camera frame.
+/// grasp's start (orange) and closed (green), all in the camera frame (in W with --frame world).
 void save_scene_ply(const std::string& path, const PlanRun& run) {
   const Cloud& cloud = run.perceived.input.cloud;
   const HandModel& hand = run.problem.hand();
   const Eigen::Isometry3d X_CO = run.model.X_CO.cast<double>();
+  const bool world = run.perception.world_frame() && !run.perceived.views.empty();
   TriangleMesh all;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (!is_finite(cloud.points[i])) continue;
@@ -310,6 +331,10 @@ void save_scene_ply(const std::string& path, const PlanRun& run) {
     add(hand_mesh(hand, st), {240, 150, 40});
     forward_kinematics_joints(hand, X_CO * g.closed.X_OB, g.closed.state.joints, st);
     add(hand_mesh(hand, st), {60, 200, 90});
+  }
+  if (world) {  // --frame world: the same scene in W
+    const Eigen::Isometry3f X_WF = run.perceived.X_WF.cast<float>();
+    for (auto& v : all.vertices) v = X_WF * v;
   }
   save_ply(path, all);
 }

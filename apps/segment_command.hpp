@@ -28,6 +28,10 @@ struct PerceptionOptions {
   std::string object = "best";
   std::vector<int> object_pixel;
   std::string completion = "mirror", mesh = "hull";
+  /// `plan --frame`: the frame grasps.json and scene.ply are written in: "camera" (the first
+  /// view's camera frame) or "world" (the views' world W; several views only).
+  std::string frame = "camera";
+  bool world_frame() const { return frame == "world"; }
   std::array<CLI::Option*, 4> pinhole{};  ///< --fx --fy --cx --cy, to see which were given
   /// Applies the parsed strings and vectors to the params structs. @throws Error(kUsage).
   void finalize();

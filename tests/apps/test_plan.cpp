@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -219,6 +220,31 @@ TEST(Plan, SeveralViewsWithTheirPosesFileOrTrajectory) {
   EXPECT_TRUE((X_WF * cam).isApprox(world, 1e-9));
   // The output frame is the first camera's: the target's centroid in it is in front of it.
   EXPECT_GT(a["object"]["X_CO"]["position_m"][2].get<double>(), 0.5);
+
+  // --frame world: the same plan with every pose in W only. The generator's table is W's
+  // z = 0 plane and its object stands on it at the origin.
+  r = graspga("plan " + v0 + " " + v1 + " --frame world --out " + d + "/w --evaluations 20000 --threads 1 --seed 2 -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto w = load(d + "/w/grasps.json");
+  EXPECT_EQ(w["frames"]["output"].get<std::string>().rfind("world", 0), 0u);
+  EXPECT_FALSE(w["object"].contains("X_CO"));
+  EXPECT_FALSE(w.contains("table_plane_C"));
+  EXPECT_FALSE(w["pregrasps"][0].contains("pose_camera"));
+  EXPECT_FALSE(w["pregrasps"][0]["execution"].contains("start_pose_camera"));
+  Eigen::Matrix4d in_w;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) in_w(i, j) = w["pregrasps"][0]["pose_world"]["matrix"][i][j].get<double>();
+  EXPECT_TRUE(in_w.isApprox(world, 1e-9));  // the camera run's *_world pose
+  const auto& plane = w["table_plane_W"];
+  EXPECT_GT(plane[2].get<double>(), 0.99);             // up: W's z
+  EXPECT_LT(std::abs(plane[3].get<double>()), 0.003);  // through W's origin
+  EXPECT_LT(std::hypot(w["object"]["X_WO"]["position_m"][0].get<double>(),
+                       w["object"]["X_WO"]["position_m"][1].get<double>()),
+            0.01);
+  // Only several views have a world.
+  r = graspga("plan " + v0 + " --frame world --out " + d + "/w1 -q");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--frame world needs several views"), std::string::npos) << r.out;
   std::filesystem::remove_all(d);
 }
 
