@@ -128,7 +128,7 @@ void PerceptionOptions::finalize() {
                 "--rgb names one colour image: with several views put rgb.png beside each depth image");
   if (inputs.size() < 2 && !poses.empty())
     throw Error(ErrorKind::kUsage, "--poses is for several views of one scene (one input given)");
-  if (world_frame() && inputs.size() < 2)
+  if (world_frame() && inputs.size() < 2 && views_in_memory < 2)
     throw Error(ErrorKind::kUsage,
                 "--frame world needs several views with their poses (one input given: its camera frame is the only "
                 "frame known)");

@@ -32,6 +32,8 @@ struct PerceptionOptions {
   /// view's camera frame) or "world" (the views' world W; several views only).
   std::string frame = "camera";
   bool world_frame() const { return frame == "world"; }
+  /// Views given in memory rather than as `inputs` (Python's arrays): for finalize()'s checks.
+  std::size_t views_in_memory = 0;
   std::array<CLI::Option*, 4> pinhole{};  ///< --fx --fy --cx --cy, to see which were given
   /// Applies the parsed strings and vectors to the params structs. @throws Error(kUsage).
   void finalize();

@@ -119,11 +119,20 @@ Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, c
 
 Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<std::string>& pose_files,
                          const FusionParams& fusion, const SegmentationParams& params, const TargetSelector& target) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
   std::vector<std::string> names;
   for (const auto& s : specs) names.push_back(s.path);
-  const std::vector<Eigen::Isometry3d> X_WC = load_view_poses(names, pose_files);
+  return perceive_views(specs, load_view_poses(names, pose_files), fusion, params, target);
+}
+
+Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<Eigen::Isometry3d>& X_WC,
+                         const FusionParams& fusion, const SegmentationParams& params, const TargetSelector& target) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (X_WC.size() != specs.size())
+    throw Error(ErrorKind::kBadInput, std::to_string(specs.size()) + " views with " + std::to_string(X_WC.size()) +
+                                          " poses: expected one camera pose X_WC per view");
+  std::vector<std::string> names;
+  for (const auto& s : specs) names.push_back(s.path);
   std::vector<LoadedInput> views;
   std::vector<std::string> notes;
   for (const auto& s : specs) {
@@ -154,6 +163,15 @@ Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<
     views.push_back(std::move(v));
   }
   const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  Perceived p = perceive_loaded_views(std::move(views), X_WC, names, fusion, params, target);
+  p.warnings.insert(p.warnings.begin(), notes.begin(), notes.end());
+  p.load_ms = load_ms;
+  return p;
+}
+
+Perceived perceive_loaded_views(std::vector<LoadedInput> views, const std::vector<Eigen::Isometry3d>& X_WC,
+                                const std::vector<std::string>& names, const FusionParams& fusion,
+                                const SegmentationParams& params, const TargetSelector& target) {
   FusedInput fused = fuse_views(std::move(views), X_WC, names, fusion);
   Perceived p = perceive_impl(std::move(fused.input), params, target, &fused.free_space);
   // Normals estimated on merged views face F's origin: turned to the side their view saw.
@@ -161,8 +179,7 @@ Perceived perceive_views(const std::vector<InputSpec>& specs, const std::vector<
   p.views = std::move(fused.views);
   p.X_WF = fused.X_WF;
   p.warnings.insert(p.warnings.begin(), fused.warnings.begin(), fused.warnings.end());
-  p.warnings.insert(p.warnings.begin(), notes.begin(), notes.end());
-  p.load_ms = load_ms;
+  p.load_ms = 0;
   p.fusion_ms = fused.ms;
   return p;
 }

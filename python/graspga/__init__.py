@@ -63,11 +63,18 @@ def _matrix(pose):
     return _np.array(pose["matrix"], dtype=float)
 
 
+def _pose(d, key):
+    """The 4x4 pose under ``key``, or None where grasps.json has none (``*_world`` with one
+    view; ``*_camera`` with ``frame="world"``)."""
+    return _matrix(d[key]) if key in d else None
+
+
 class ClosedGrasp:
     """The grasp a pregrasp closes into (executed from its start pose on the model)."""
 
     def __init__(self, d):
-        self.pose_camera = _matrix(d["pose_camera"])
+        self.pose_camera = _pose(d, "pose_camera")
+        self.pose_world = _pose(d, "pose_world")
         self.pose_object = _matrix(d["pose_object"])
         self.dof_values = dict(d["dof_values"])
         self.joint_values = dict(d["joint_values"])
@@ -94,16 +101,21 @@ class Grasp:
         self.json = d
         self.rank = d["rank"]
         self.q_mm = d["q_mm"]
-        self.pose_camera = _matrix(d["pose_camera"])
+        self.pose_camera = _pose(d, "pose_camera")
+        self.pose_world = _pose(d, "pose_world")  # several views (None with one)
         self.pose_object = _matrix(d["pose_object"])
         self.dof_values = dict(d["dof_values"])
         self.joint_values = dict(d["joint_values"])
         self.eigengrasp_amplitudes = list(d["eigengrasp_amplitudes"])
         self.contacts = list(d["contacts"])
         ex = d["execution"]
-        self.start_pose_camera = _matrix(ex["start_pose_camera"])
+        self.start_pose_camera = _pose(ex, "start_pose_camera")
+        self.start_pose_world = _pose(ex, "start_pose_world")
         self.start_dof_values = dict(ex["start_dof_values"])
-        self.approach_direction_camera = _np.array(ex["approach_direction_camera"], dtype=float)
+        self.approach_direction_camera = (_np.array(ex["approach_direction_camera"], dtype=float)
+                                          if "approach_direction_camera" in ex else None)
+        self.approach_direction_world = (_np.array(ex["approach_direction_world"], dtype=float)
+                                         if "approach_direction_world" in ex else None)
         self.standoff_m = ex["standoff_m"]
         self.closed = ClosedGrasp(d["closed_grasp"])
 
@@ -113,17 +125,20 @@ class Grasp:
         return bool(self.closed.force_closure and self.closed.collision_free)
 
     def __repr__(self):
-        p = self.pose_camera[:3, 3]
-        return "Grasp(rank={}, q_mm={:.2f}, position_camera_m=[{:.3f}, {:.3f}, {:.3f}], {})".format(
-            self.rank, self.q_mm, p[0], p[1], p[2],
+        frame, pose = ("camera", self.pose_camera) if self.pose_camera is not None else ("world", self.pose_world)
+        p = pose[:3, 3]
+        return "Grasp(rank={}, q_mm={:.2f}, position_{}_m=[{:.3f}, {:.3f}, {:.3f}], {})".format(
+            self.rank, self.q_mm, frame, p[0], p[1], p[2],
             "force closure, epsilon {:.4f}".format(self.closed.epsilon) if self.closed.force_closure
             else "no force closure")
 
 
 class PlanResult:
     """A plan's result: ``status`` (holds, weak, none_hold, ranked_by_q, no_pregrasp),
-    ``warnings`` (the lines the CLI prints), ``grasps`` (ranked), and every number of
-    grasps.json in ``as_dict()`` / ``to_json()``."""
+    ``warnings`` (the lines the CLI prints), ``grasps`` (ranked), ``X_CO`` (the object frame
+    in the camera's; ``X_WO`` instead with ``frame="world"``), ``X_WF`` (several views: the
+    first camera's frame F in the views' world W), and every number of grasps.json in
+    ``as_dict()`` / ``to_json()``."""
 
     def __init__(self, text):
         self._text = text
@@ -133,7 +148,10 @@ class PlanResult:
         self.warnings = list(d.get("warnings", []))
         self.diagnosis = list(d.get("diagnosis", []))
         self.grasps = [Grasp(g) for g in d["pregrasps"]]
-        self.X_CO = _matrix(d["object"]["X_CO"])
+        self.X_CO = _pose(d["object"], "X_CO")  # None with frame="world"
+        self.X_WO = _pose(d["object"], "X_WO")  # frame="world" only
+        mv = d["input"].get("multi_view")
+        self.X_WF = _np.array(mv["X_WF"], dtype=float) if mv else None  # several views: the output frame F in W
         self.hand = d["hand"]["name"]
         self.evaluations = d["planner"]["evaluations"]
         self.timings_ms = dict(d.get("timings_ms", {}))
@@ -208,7 +226,7 @@ class Planner:
         """The options in force with their units (``graspga plan --print-config``)."""
         return self._core.describe()
 
-    def plan(self, input, K=None, rgb=None, depth_scale=None, intrinsics=None, out=None):
+    def plan(self, input, K=None, rgb=None, depth_scale=None, intrinsics=None, out=None, poses=None):
         """Plans grasps of the target object in one scene.
 
         input: a file (depth image, .pcd/.ply cloud, .obj/.stl/.ply mesh; a depth image's
@@ -222,11 +240,24 @@ class Planner:
         as the CLI checks it (:class:`OutputError`: not writable, or it would replace an input
         or a file graspga did not write there).
 
+        Several views of the scene (docs/multiview.md): ``input`` a list of files or of
+        arrays, fused in the first view's camera frame. ``poses``: each view's camera pose
+        X_WC in a world shared by the views, as a list of 4x4 arrays (metres), a TUM RGB-D
+        trajectory file, or a list of pose files (4x4 text or YAML); for files it may be left
+        out (each depth image's pose.yaml, each PCD's VIEWPOINT), for arrays it is needed.
+        ``K`` and ``rgb`` for arrays: one K for every view or a list, a list of colour images.
+        Each grasp then has ``pose_world`` (X_WF @ pose_camera) beside ``pose_camera``; with
+        ``Planner(frame="world")`` only the world poses.
+
         Returns a :class:`PlanResult`. Raises :class:`NoPregraspError` (with ``.result``,
         whose ``diagnosis`` says why) when no collision-free pregrasp was found, and the
         other :class:`Error` kinds for bad input, no table, no object.
         """
         out_dir = "" if out is None else _path(out, "out")
+        if isinstance(input, (list, tuple)):
+            return self._plan_views(list(input), K, rgb, depth_scale, intrinsics, out_dir, poses)
+        if poses is not None:
+            raise UsageError("poses: for several views (give input as a list of views)")
         if _is_array(input):
             arr = _np.asarray(input)
             if intrinsics is not None:
@@ -241,6 +272,45 @@ class Planner:
                                                "" if intrinsics is None else _path(intrinsics, "intrinsics"),
                                                "" if rgb is None else _path(rgb, "rgb"),
                                                None if depth_scale is None else float(depth_scale), out_dir)
+        return _finish(text, error)
+
+    def _plan_views(self, views, K, rgb, depth_scale, intrinsics, out_dir, poses):
+        if len(views) < 2:
+            raise UsageError("several views: give at least 2 (got {})".format(len(views)))
+        if all(_is_array(v) for v in views):
+            if intrinsics is not None:
+                raise UsageError("intrinsics: a file path goes with file inputs; give K=... with arrays")
+            if poses is None or isinstance(poses, (str, _os.PathLike)) or not all(_is_array(p) for p in poses):
+                raise UsageError("views given as arrays need poses=[X_WC, ...]: one 4x4 camera pose per view")
+            Ks = list(K) if isinstance(K, (list, tuple)) else [K] * len(views)
+            rgbs = list(rgb) if isinstance(rgb, (list, tuple)) else [rgb] * len(views)
+            if len(Ks) != len(views) or len(rgbs) != len(views):
+                raise UsageError("K and rgb: one for every view, or one K for all ({} views)".format(len(views)))
+            text, error = self._core.plan_view_arrays(
+                [_np.asarray(v) for v in views], [None if k is None else _np.asarray(k, dtype=float) for k in Ks],
+                [None if c is None else _np.asarray(c) for c in rgbs], [_np.asarray(p, dtype=float) for p in poses],
+                1000.0 if depth_scale is None else float(depth_scale), out_dir)
+            return _finish(text, error)
+        if any(_is_array(v) for v in views):
+            raise UsageError("several views: all files or all arrays, not both")
+        if K is not None or rgb is not None:
+            raise UsageError("K / rgb: with file views each depth image's camera_info.yaml and rgb.png are used "
+                             "(intrinsics=PATH for all)")
+        paths = [_path(v, "input[{}]".format(k)) for k, v in enumerate(views)]
+        pose_files, matrices = [], []
+        if isinstance(poses, (str, _os.PathLike)):
+            pose_files = [_path(poses, "poses")]
+        elif poses is not None:
+            poses = list(poses)
+            if all(_is_array(p) for p in poses):
+                matrices = [_np.asarray(p, dtype=float) for p in poses]
+            elif all(isinstance(p, (str, _os.PathLike)) for p in poses):
+                pose_files = [_path(p, "poses[{}]".format(k)) for k, p in enumerate(poses)]
+            else:
+                raise UsageError("poses: a trajectory file, a list of pose files, or a list of 4x4 arrays")
+        text, error = self._core.plan_views(paths, pose_files, matrices,
+                                            "" if intrinsics is None else _path(intrinsics, "intrinsics"),
+                                            None if depth_scale is None else float(depth_scale), out_dir)
         return _finish(text, error)
 
     def __repr__(self):

@@ -85,12 +85,29 @@ class PlannerCore {
 
   /// Perception options for one input: a file (`path`) or arrays (`path` empty).
   PerceptionOptions perception_for(const std::string& path, const std::string& intrinsics_path,
-                                   const std::string& rgb_path, std::optional<double> depth_scale) const {
+                                   const std::string& rgb_path, std::optional<double> depth_scale,
+                                   std::size_t views_in_memory = 0) const {
     PerceptionOptions po = o_.perception;
+    po.views_in_memory = views_in_memory;
     po.input.path = path;
     po.inputs.clear();  // the parse's placeholder INPUT; the module plans one input
     if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
     if (!rgb_path.empty()) po.input.rgb_path = rgb_path;
+    if (depth_scale) po.input.depth_units_per_m = *depth_scale;
+    po.finalize();
+    return po;
+  }
+
+  /// Perception options for several views in files, as the CLI takes them: `pose_files` a
+  /// TUM trajectory, one file per view, or none (each view's own pose.yaml or VIEWPOINT).
+  PerceptionOptions perception_for_views(const std::vector<std::string>& paths,
+                                         const std::vector<std::string>& pose_files, const std::string& intrinsics_path,
+                                         std::optional<double> depth_scale) const {
+    if (paths.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 inputs");
+    PerceptionOptions po = o_.perception;
+    po.inputs = paths;
+    po.poses = pose_files;
+    if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
     if (depth_scale) po.input.depth_units_per_m = *depth_scale;
     po.finalize();
     return po;
@@ -101,6 +118,10 @@ class PlannerCore {
   std::optional<OutputFolder> output_folder(const std::string& out, const InputSpec& input) const {
     if (out.empty()) return std::nullopt;
     return OutputFolder(out, plan_outputs(), input_files(input, {o_.config, hand_path_, hand_->urdf_path}));
+  }
+  std::optional<OutputFolder> output_folder(const std::string& out, const PerceptionOptions& po) const {
+    if (out.empty()) return std::nullopt;
+    return OutputFolder(out, plan_outputs(), input_files(po, {o_.config, hand_path_, hand_->urdf_path}));
   }
 
   /// Plans on a perceived input: grasps.json's text, and when no pregrasp was found the
@@ -234,6 +255,22 @@ LoadedInput input_from_arrays(const py::array& data, const py::object& K, const 
   RgbImage colours = rgb_from(rgb, d.width, d.height);
   const CameraIntrinsics intrinsics = intrinsics_from(K);
   return make_depth_input(std::move(d), intrinsics, std::move(colours));
+}
+
+/// Camera poses X_WC from Python: 4 x 4 arrays, each checked as a pose file is (rigid_pose()).
+std::vector<Eigen::Isometry3d> poses_from(const py::list& poses) {
+  std::vector<Eigen::Isometry3d> out;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const std::string what = "poses[" + std::to_string(k) + "]";
+    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(poses[k]);
+    if (!a || a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
+      throw Error(ErrorKind::kBadInput, what + ": expected a 4 x 4 camera pose X_WC (metres)");
+    Eigen::Matrix4d m;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m(i, j) = a.at(i, j);
+    out.push_back(rigid_pose(m, what));
+  }
+  return out;
 }
 
 py::array_t<float> points_array(const std::vector<Eigen::Vector3f>& pts) {
@@ -379,6 +416,49 @@ PYBIND11_MODULE(_graspga, m) {
             return c.plan(po, std::move(perceived), t0, folder);
           },
           py::arg("data"), py::arg("K") = py::none(), py::arg("rgb") = py::none(), py::arg("depth_scale") = 1000.0,
+          py::arg("out") = "")
+      .def(
+          "plan_views",
+          [](const PlannerCore& c, const std::vector<std::string>& paths, const std::vector<std::string>& pose_files,
+             const py::list& pose_matrices, const std::string& intrinsics, std::optional<double> depth_scale,
+             const std::string& out) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);  // with the GIL
+            py::gil_scoped_release release;
+            const PerceptionOptions po = c.perception_for_views(paths, pose_files, intrinsics, depth_scale);
+            std::optional<OutputFolder> folder = c.output_folder(out, po);
+            Perceived perceived = X_WC.empty()
+                                      ? perceive_options(po)
+                                      : perceive_views(po.view_specs(), X_WC, po.fusion, po.seg, po.selector());
+            return c.plan(po, std::move(perceived), t0, folder);
+          },
+          py::arg("paths"), py::arg("pose_files"), py::arg("pose_matrices"), py::arg("intrinsics") = "",
+          py::arg("depth_scale") = py::none(), py::arg("out") = "")
+      .def(
+          "plan_view_arrays",
+          [](const PlannerCore& c, const py::list& data, const py::list& Ks, const py::list& rgbs,
+             const py::list& pose_matrices, double depth_scale, const std::string& out) {
+            const auto t0 = std::chrono::steady_clock::now();
+            if (data.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 arrays");
+            if (pose_matrices.size() != data.size())
+              throw Error(ErrorKind::kBadInput, std::to_string(data.size()) + " views given as arrays with " +
+                                                    std::to_string(pose_matrices.size()) +
+                                                    " poses: give poses=[X_WC, ...], one 4 x 4 camera pose per view");
+            std::vector<LoadedInput> views;
+            std::vector<std::string> names;
+            for (std::size_t k = 0; k < data.size(); ++k) {  // with the GIL: reads numpy
+              views.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
+              names.push_back("view " + std::to_string(k));
+            }
+            const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);
+            py::gil_scoped_release release;
+            const PerceptionOptions po = c.perception_for("", "", "", std::nullopt, views.size());
+            std::optional<OutputFolder> folder = c.output_folder(out, po.input);
+            Perceived perceived =
+                perceive_loaded_views(std::move(views), X_WC, names, po.fusion, po.seg, po.selector());
+            return c.plan(po, std::move(perceived), t0, folder);
+          },
+          py::arg("data"), py::arg("K"), py::arg("rgb"), py::arg("pose_matrices"), py::arg("depth_scale") = 1000.0,
           py::arg("out") = "");
 
   m.def(

@@ -110,3 +110,60 @@ def test_the_documented_example_runs():
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert "top grasp: Q = " in r.stdout and "hand base in the camera frame" in r.stdout
+
+
+def _tum_poses(path):
+    """The X_WC of a TUM RGB-D trajectory (timestamp tx ty tz qx qy qz qw), as 4x4 arrays."""
+    poses = []
+    for line in open(path):
+        if not line.strip() or line.startswith("#"):
+            continue
+        _, x, y, z, qx, qy, qz, qw = map(float, line.split())
+        R = np.array([[1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+                      [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+                      [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]])
+        X = np.eye(4)
+        X[:3, :3], X[:3, 3] = R, (x, y, z)
+        poses.append(X)
+    return poses
+
+
+def _fused(d):
+    d = comparable(d, drop_input=True)
+    d["input"] = dict(d["input"], multi_view=dict(d["input"]["multi_view"]))
+    d["input"]["multi_view"].pop("fusion_ms", None)
+    for v in d["input"]["multi_view"]["views"]:
+        v.pop("path", None)
+    return d
+
+
+def test_several_views_as_files_or_arrays_with_their_poses(tmp_path):
+    import subprocess
+    from conftest import BUILD
+    subprocess.run([os.path.join(BUILD, "bin", "graspga-make-scenes"), "--out", str(tmp_path / "s"), "--objects",
+                    "glass", "--views-per-scene", "2", "--no-pcd"], check=True, stdout=subprocess.DEVNULL)
+    scene = tmp_path / "s" / "glass_mv2"
+    views = [str(scene / "view_0" / "depth.png"), str(scene / "view_1" / "depth.png")]
+    cli = cli_plan(tmp_path, views[0], views[1], "--seed", "2", *BUDGET)
+    planner = graspga.Planner(seed=2, **BUDGET_KW)
+    beside = planner.plan(views)  # each view's pose.yaml, as the CLI
+    assert _fused(beside.as_dict()) == _fused(cli)
+    X_WC = _tum_poses(scene / "trajectory.txt")
+    K = graspga.load_intrinsics(str(scene / "view_0" / "camera_info.yaml"))
+    files = planner.plan(views, poses=X_WC)
+    arrays = planner.plan([graspga.load_depth(v) for v in views], K=K, poses=X_WC)
+    assert _fused(files.as_dict()) == _fused(arrays.as_dict())  # the same views, from files or numpy
+    for r in (beside, files, arrays):
+        best = r.grasps[0]
+        np.testing.assert_allclose(r.X_WF @ best.pose_camera, best.pose_world, atol=1e-9)
+        np.testing.assert_allclose(best.pose_world, beside.grasps[0].pose_world, atol=1e-5)  # 9-digit pose.yaml
+    world = graspga.Planner(seed=2, frame="world", **BUDGET_KW).plan(views)
+    assert world.grasps[0].pose_camera is None and world.X_CO is None
+    np.testing.assert_allclose(world.grasps[0].pose_world, beside.grasps[0].pose_world, atol=1e-9)
+    np.testing.assert_allclose(world.X_WO, beside.X_WF @ beside.X_CO, atol=1e-9)
+    with pytest.raises(graspga.UsageError, match="need poses"):
+        planner.plan([graspga.load_depth(v) for v in views], K=K)
+    with pytest.raises(graspga.BadInputError, match=r"poses\[1\]: .*last row"):
+        planner.plan([graspga.load_depth(v) for v in views], K=K, poses=[X_WC[0], 2 * X_WC[1]])
+    with pytest.raises(graspga.UsageError, match="several views"):
+        graspga.Planner(frame="world").plan(views[0])

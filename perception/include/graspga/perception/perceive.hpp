@@ -49,8 +49,20 @@ Perceived perceive(const InputSpec& input, const SegmentationParams& params, con
 Perceived perceive_views(const std::vector<InputSpec>& views, const std::vector<std::string>& pose_files,
                          const FusionParams& fusion, const SegmentationParams& params, const TargetSelector& target);
 
+/// The same with the views' camera poses X_WC given (one per view; rigid_pose() checks a
+/// matrix), as Python passes them.
+Perceived perceive_views(const std::vector<InputSpec>& views, const std::vector<Eigen::Isometry3d>& X_WC,
+                         const FusionParams& fusion, const SegmentationParams& params, const TargetSelector& target);
+
 /// The same for an input already in memory (arrays from Python: make_depth_input(),
 /// make_cloud_input()); `load_ms` is 0.
 Perceived perceive_loaded(LoadedInput input, const SegmentationParams& params, const TargetSelector& target);
+
+/// Several views already in memory (arrays from Python), in their camera frames, with their
+/// poses X_WC and a name each (for messages): fused and segmented as perceive_views() does
+/// after loading; `load_ms` is 0.
+Perceived perceive_loaded_views(std::vector<LoadedInput> views, const std::vector<Eigen::Isometry3d>& X_WC,
+                                const std::vector<std::string>& names, const FusionParams& fusion,
+                                const SegmentationParams& params, const TargetSelector& target);
 
 }  // namespace graspga
