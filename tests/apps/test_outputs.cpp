@@ -38,6 +38,10 @@ bool complete(const fs::path& p) {
     if (ext == ".png") return load_rgb_image(p.string()).width > 0;
     if (ext == ".ply") return !load_cloud(p.string()).empty();
     if (ext == ".csv") return !read(p).empty() && read(p).back() == '\n';
+    if (ext == ".html") {  // the page ends with its closing tag
+      const std::string page = read(p);
+      return page.size() > 8 && page.find("</html>", page.size() - 9) != std::string::npos;
+    }
   } catch (const std::exception&) {
     return false;
   }
