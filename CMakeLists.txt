@@ -30,8 +30,11 @@ if(GRASPGA_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# Only the PCL components the code uses: fewer headers, less to link.
-find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation features surface registration)
+# Only the PCL components the code uses: fewer headers, less to link, fewer libraries for
+# the loader at every start (not io: PCD files are read and written by the project, the
+# compressed ones with liblzf).
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search filters sample_consensus segmentation features surface)
+find_package(liblzf REQUIRED CONFIG)
 # OpenCV for image matrices and drawing; its imgcodecs only for the experiments program
 # (bench/): the library reads and writes images through the codec libraries themselves.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake git pkg-config
-  libpcl-dev libopencv-dev libpng-dev libtiff-dev libjpeg-dev libopenexr-dev libeigen3-dev libfcl-dev libccd-dev
+  libpcl-dev liblzf-dev libopencv-dev libpng-dev libtiff-dev libjpeg-dev libopenexr-dev libeigen3-dev libfcl-dev libccd-dev
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev liburdfdom-dev libqhull-dev
   libgtest-dev libbenchmark-dev libjs-three
   pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed)

@@ -1,14 +1,16 @@
-// PCD input/output (PLY goes through core/src/mesh_io.cpp). The only translation unit that
-// includes PCL's io headers.
+// PCD input/output (PLY goes through core/src/mesh_io.cpp): read by the project's checked
+// reader (pcd_header.cpp) into a PCLPointCloud2, written by the project with liblzf, so that
+// graspga does not link PCL's io library (and the 30 libraries it loads: OpenNI, libusb,
+// VTK's IO; 30 ms of every start).
 #include <stdexcept>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -18,6 +20,8 @@
 #include "graspga/core/mesh.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/pcd_header.hpp"
+
+#include <liblzf/lzf.h>
 
 namespace graspga {
 namespace {
@@ -161,60 +165,82 @@ struct QuietPcl {
   ~QuietPcl() { pcl::console::setVerbosityLevel(old); }
 };
 
-template <typename PointT>
-void fill_xyz(pcl::PointCloud<PointT>& out, const Cloud& c) {
-  out.resize(c.size());
-  out.is_dense = c.count_finite() == c.size();
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    out[i].x = c.points[i].x();
-    out[i].y = c.points[i].y();
-    out[i].z = c.points[i].z();
+/// One column of a PCD file: its name, TYPE and the 4 bytes of point i.
+struct PcdColumn {
+  const char* name;
+  char type;  ///< F float, U unsigned
+  std::function<void(std::size_t, char*)> value;
+};
+
+/// A PCD file as PCL's binary_compressed writer lays it out (PCL 1.13, pcd_io.cpp; the PCD
+/// format, pointclouds.org): the header, "DATA binary_compressed", the compressed and the
+/// raw size (little-endian 32-bit), then the columns one after the other (every point's x,
+/// then every y, ...) compressed with LZF, liblzf's compressor (Marc Lehmann's format, the
+/// one PCL and Open3D read). An empty cloud is a header with "DATA ascii" and no points.
+void write_pcd(const std::string& path, const Cloud& c, const std::vector<PcdColumn>& columns) {
+  const std::size_t n = c.size();
+  std::ostringstream head;
+  head << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS";
+  for (const auto& col : columns) head << ' ' << col.name;
+  head << "\nSIZE";
+  for (std::size_t k = 0; k < columns.size(); ++k) head << " 4";
+  head << "\nTYPE";
+  for (const auto& col : columns) head << ' ' << col.type;
+  head << "\nCOUNT";
+  for (std::size_t k = 0; k < columns.size(); ++k) head << " 1";
+  head << "\nWIDTH " << (c.organized() ? c.width : n) << "\nHEIGHT " << (c.organized() ? c.height : 1)
+       << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\n";
+  if (n == 0) {
+    write_file_atomically(path, head.str() + "DATA ascii\n");
+    return;
   }
-  // resize() made it unorganized; restore the grid.
-  out.width = static_cast<std::uint32_t>(c.organized() ? c.width : c.size());
-  out.height = static_cast<std::uint32_t>(c.organized() ? c.height : 1);
+  const std::size_t raw_size = 4 * n * columns.size();
+  if (raw_size > std::numeric_limits<std::uint32_t>::max())
+    throw Error(ErrorKind::kOutput, path + ": cannot encode the PCD file (" + std::to_string(n) +
+                                        " points: more than a binary_compressed block holds)");
+  std::vector<char> raw(raw_size);
+  char* at = raw.data();
+  for (const auto& col : columns)
+    for (std::size_t i = 0; i < n; ++i, at += 4) col.value(i, at);
+  // LZF output can exceed its input by a little (incompressible data): room for that.
+  std::vector<char> packed(raw_size + raw_size / 16 + 64);
+  const unsigned packed_size =
+      lzf_compress(raw.data(), static_cast<unsigned>(raw_size), packed.data(), static_cast<unsigned>(packed.size()));
+  if (packed_size == 0) throw Error(ErrorKind::kOutput, path + ": cannot encode the PCD file (LZF failed)");
+  std::string bytes = head.str() + "DATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {static_cast<std::uint32_t>(packed_size), static_cast<std::uint32_t>(raw_size)};
+  bytes.append(reinterpret_cast<const char*>(sizes), sizeof(sizes));
+  bytes.append(packed.data(), packed_size);
+  write_file_atomically(path, bytes);
 }
 
-template <typename PointT>
-void fill_rgb(pcl::PointCloud<PointT>& out, const Cloud& c) {
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    out[i].r = c.colors[i][0];
-    out[i].g = c.colors[i][1];
-    out[i].b = c.colors[i][2];
-    out[i].a = 255;
-  }
+std::vector<PcdColumn> xyz_columns(const Cloud& c) {
+  std::vector<PcdColumn> cols;
+  for (int a = 0; a < 3; ++a)
+    cols.push_back({a == 0   ? "x"
+                    : a == 1 ? "y"
+                             : "z",
+                    'F', [&c, a](std::size_t i, char* out) { std::memcpy(out, &c.points[i][a], 4); }});
+  return cols;
 }
 
-template <typename PointT>
-void fill_normals(pcl::PointCloud<PointT>& out, const Cloud& c) {
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    out[i].normal_x = c.normals[i].x();
-    out[i].normal_y = c.normals[i].y();
-    out[i].normal_z = c.normals[i].z();
-  }
+/// PCL's packed colour: bytes b, g, r, a (a = 255) of a little-endian 32-bit word.
+PcdColumn colour_column(const Cloud& c, const char* name, char type) {
+  return {name, type, [&c](std::size_t i, char* out) {
+            const Rgb8& rgb = c.colors[i];
+            const char bgra[4] = {static_cast<char>(rgb[2]), static_cast<char>(rgb[1]), static_cast<char>(rgb[0]),
+                                  static_cast<char>(255)};
+            std::memcpy(out, bgra, 4);
+          }};
 }
 
-template <typename PointT>
-void write_pcd(const std::string& path, const pcl::PointCloud<PointT>& cloud) {
-  QuietPcl quiet;
-  // Encoded in memory and written through write_file_atomically (every write checked: a
-  // full disk is an error, not a truncated file). PCL's compressed writer refuses an empty
-  // cloud: an empty cloud is an ASCII header with no points.
-  pcl::PCLPointCloud2 blob;
-  pcl::toPCLPointCloud2(cloud, blob);
-  pcl::PCDWriter writer;
-  std::ostringstream bytes;
-  int rc = 0;
-  try {
-    if (cloud.empty())
-      bytes << writer.generateHeaderASCII(blob, cloud.sensor_origin_, cloud.sensor_orientation_) << "DATA ascii\n";
-    else
-      rc = writer.writeBinaryCompressed(bytes, blob, cloud.sensor_origin_, cloud.sensor_orientation_);
-  } catch (const std::exception&) {
-    rc = -1;
-  }
-  if (rc != 0) throw Error(ErrorKind::kOutput, path + ": cannot encode the PCD file");
-  write_file_atomically(path, bytes.str());
+void add_normal_columns(std::vector<PcdColumn>& cols, const Cloud& c) {
+  for (int a = 0; a < 3; ++a)
+    cols.push_back({a == 0   ? "normal_x"
+                    : a == 1 ? "normal_y"
+                             : "normal_z",
+                    'F', [&c, a](std::size_t i, char* out) { std::memcpy(out, &c.normals[i][a], 4); }});
+  cols.push_back({"curvature", 'F', [](std::size_t, char* out) { std::memset(out, 0, 4); }});
 }
 
 }  // namespace
@@ -257,37 +283,30 @@ Cloud load_cloud(const std::string& path) {
 }
 
 void save_cloud_pcd(const std::string& path, const Cloud& c) {
+  // The point types PCL would write (PointXYZRGBNormal, PointXYZRGBA, PointNormal, PointXYZ):
+  // their fields in their order.
+  std::vector<PcdColumn> cols = xyz_columns(c);
   if (c.has_colors() && c.has_normals()) {
-    pcl::PointCloud<pcl::PointXYZRGBNormal> out;
-    fill_xyz(out, c);
-    fill_rgb(out, c);
-    fill_normals(out, c);
-    write_pcd(path, out);
+    cols.push_back(colour_column(c, "rgb", 'F'));
+    add_normal_columns(cols, c);
   } else if (c.has_colors()) {
-    pcl::PointCloud<pcl::PointXYZRGBA> out;
-    fill_xyz(out, c);
-    fill_rgb(out, c);
-    write_pcd(path, out);
+    cols.push_back(colour_column(c, "rgba", 'U'));
   } else if (c.has_normals()) {
-    pcl::PointCloud<pcl::PointNormal> out;
-    fill_xyz(out, c);
-    fill_normals(out, c);
-    write_pcd(path, out);
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> out;
-    fill_xyz(out, c);
-    write_pcd(path, out);
+    add_normal_columns(cols, c);
   }
+  write_pcd(path, c, cols);
 }
 
 void save_labeled_pcd(const std::string& path, const Cloud& c, const std::vector<std::uint16_t>& labels) {
   if (labels.size() != c.size())
     throw std::invalid_argument("save_labeled_pcd: expected " + std::to_string(c.size()) + " labels, got " +
                                 std::to_string(labels.size()));
-  pcl::PointCloud<pcl::PointXYZL> out;
-  fill_xyz(out, c);
-  for (std::size_t i = 0; i < c.size(); ++i) out[i].label = labels[i];
-  write_pcd(path, out);
+  std::vector<PcdColumn> cols = xyz_columns(c);  // PointXYZL
+  cols.push_back({"label", 'U', [&labels](std::size_t i, char* out) {
+                    const std::uint32_t v = labels[i];
+                    std::memcpy(out, &v, 4);
+                  }});
+  write_pcd(path, c, cols);
 }
 
 }  // namespace graspga

@@ -51,6 +51,58 @@ TEST(Io, CompressedPcdRoundTripKeepsGridNanAndColour) {
   }
 }
 
+TEST(Io, PcdWrittenAsPclWritesEachPointType) {
+  // The fields of PCL's point types, in their order, LZF-compressed columns; read back whole.
+  const std::string dir = test::temp_dir("io_types");
+  Cloud c = small_cloud(false);
+  for (std::size_t i = 0; i < c.size(); ++i) c.normals.emplace_back(0.f, 0.6f, -0.8f);
+  const struct {
+    bool colours, normals;
+    const char* fields;
+  } cases[] = {{true, true, "FIELDS x y z rgb normal_x normal_y normal_z curvature\n"},
+               {true, false, "FIELDS x y z rgba\n"},
+               {false, true, "FIELDS x y z normal_x normal_y normal_z curvature\n"},
+               {false, false, "FIELDS x y z\n"}};
+  for (const auto& k : cases) {
+    Cloud w = c;
+    if (!k.colours) w.colors.clear();
+    if (!k.normals) w.normals.clear();
+    const std::string path = dir + "/t.pcd";
+    save_cloud_pcd(path, w);
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(bytes.find(k.fields), std::string::npos) << k.fields;
+    EXPECT_NE(bytes.find("DATA binary_compressed\n"), std::string::npos);
+    const Cloud r = load_cloud(path);
+    ASSERT_EQ(r.size(), w.size());
+    EXPECT_EQ(r.has_colors(), k.colours);
+    EXPECT_EQ(r.has_normals(), k.normals);
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (i == 5) {
+        EXPECT_FALSE(is_finite(r.points[i]));
+        continue;
+      }
+      EXPECT_EQ(r.points[i], w.points[i]) << i;
+      if (k.colours) {
+        EXPECT_EQ(r.colors[i], w.colors[i]) << i;
+      }
+      if (k.normals) {
+        EXPECT_EQ(r.normals[i], w.normals[i]) << i;
+      }
+    }
+  }
+  std::vector<std::uint16_t> labels(c.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<std::uint16_t>(1000 + i);
+  save_labeled_pcd(dir + "/l.pcd", c, labels);
+  std::ifstream in(dir + "/l.pcd", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(bytes.find("FIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"), std::string::npos);
+  EXPECT_EQ(load_cloud(dir + "/l.pcd").size(), c.size());
+  // An empty cloud: a header and no points, which loads as an empty cloud.
+  save_cloud_pcd(dir + "/e.pcd", Cloud{});
+  EXPECT_TRUE(load_cloud(dir + "/e.pcd").empty());
+}
+
 TEST(Io, AsciiAndBinaryPcdWithNormalsLoad) {
   const std::string dir = test::temp_dir("io_ascii");
   write_text(dir + "/a.pcd",
