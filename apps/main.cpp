@@ -1,5 +1,6 @@
 // graspga: vision-driven grasp planning from the command line.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -55,6 +56,13 @@ int run_python_command(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace graspga;
+  // glibc gives freed memory back to the kernel past 128 KiB at the top of the heap, and a
+  // plan frees and allocates its grids, clouds and images again and again: every page comes
+  // back through a page fault (about a sixth of a segmentation's time here). Kept instead
+  // (the peak is the same; a plan's RSS ends higher, 144 -> 161 MB): 1.18 -> 1.15 s.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks up to 32 MiB from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
   if (argc > 1 && (std::string(argv[1]) == "batch" || std::string(argv[1]) == "manifest"))
     return run_python_command(argc, argv);
   CLI::App app{
