@@ -5,8 +5,9 @@
 # planned by both binaries one after the other, alternating which goes first, REPEATS
 # times. Prints each binary's median and slowest scene time (the median of its repeats per
 # scene), the ratio of the medians, and whether the two wrote the same grasps.json (timings
-# aside). Usage:
-#   bash bench/plan_speed.sh OLD_GRASPGA NEW_GRASPGA [HAND] [VIEWS] [REPEATS]
+# aside, and the dotted keys in PLAN_SPEED_IGNORE, e.g. a key the old binary did not write).
+# Usage:
+#   [PLAN_SPEED_IGNORE=frames.output] bash bench/plan_speed.sh OLD_GRASPGA NEW_GRASPGA [HAND] [VIEWS] [REPEATS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old=$1
@@ -67,6 +68,14 @@ for name in sorted(per["old"]):
         j = json.load(open(path))
         j.pop("timings_ms", None)
         j.get("input", {}).pop("path", None)
+        # Keys one of the binaries does not write at all (PLAN_SPEED_IGNORE="frames.output,...").
+        for key in filter(None, os.environ.get("PLAN_SPEED_IGNORE", "").split(",")):
+            *parents, last = key.split(".")
+            d = j
+            for p in parents:
+                d = d.get(p, {}) if isinstance(d, dict) else {}
+            if isinstance(d, dict):
+                d.pop(last, None)
         docs.append(j)
     if docs[0] == docs[1]:
         same += 1
