@@ -282,10 +282,7 @@ class Planner:
                 raise UsageError("intrinsics: a file path goes with file inputs; give K=... with arrays")
             if poses is None or isinstance(poses, (str, _os.PathLike)) or not all(_is_array(p) for p in poses):
                 raise UsageError("views given as arrays need poses=[X_WC, ...]: one 4x4 camera pose per view")
-            Ks = list(K) if isinstance(K, (list, tuple)) else [K] * len(views)
-            rgbs = list(rgb) if isinstance(rgb, (list, tuple)) else [rgb] * len(views)
-            if len(Ks) != len(views) or len(rgbs) != len(views):
-                raise UsageError("K and rgb: one for every view, or one K for all ({} views)".format(len(views)))
+            Ks, rgbs = _per_view(K, len(views), "K"), _per_view(rgb, len(views), "rgb")
             text, error = self._core.plan_view_arrays(
                 [_np.asarray(v) for v in views], [None if k is None else _np.asarray(k, dtype=float) for k in Ks],
                 [None if c is None else _np.asarray(c) for c in rgbs], [_np.asarray(p, dtype=float) for p in poses],
@@ -297,17 +294,7 @@ class Planner:
             raise UsageError("K / rgb: with file views each depth image's camera_info.yaml and rgb.png are used "
                              "(intrinsics=PATH for all)")
         paths = [_path(v, "input[{}]".format(k)) for k, v in enumerate(views)]
-        pose_files, matrices = [], []
-        if isinstance(poses, (str, _os.PathLike)):
-            pose_files = [_path(poses, "poses")]
-        elif poses is not None:
-            poses = list(poses)
-            if all(_is_array(p) for p in poses):
-                matrices = [_np.asarray(p, dtype=float) for p in poses]
-            elif all(isinstance(p, (str, _os.PathLike)) for p in poses):
-                pose_files = [_path(p, "poses[{}]".format(k)) for k, p in enumerate(poses)]
-            else:
-                raise UsageError("poses: a trajectory file, a list of pose files, or a list of 4x4 arrays")
+        pose_files, matrices = _view_poses(poses)
         text, error = self._core.plan_views(paths, pose_files, matrices,
                                             "" if intrinsics is None else _path(intrinsics, "intrinsics"),
                                             None if depth_scale is None else float(depth_scale), out_dir)
@@ -347,17 +334,63 @@ class Scene:
         self.target = d["target"]
         self.target_error = d["target_error"]
         self.warnings = list(d["warnings"])
+        self.X_WF = d["X_WF"]  # several views: the scene's frame (the first camera's) in W; else None
 
     def __repr__(self):
         return "Scene(objects={}, target={}, has_table={})".format(len(self.objects), self.target, self.has_table)
 
 
-def segment(input, K=None, rgb=None, depth_scale=None, intrinsics=None, **options):
+def _view_poses(poses, what="poses"):
+    """poses for several views: ([pose files], [4x4 arrays]) from a trajectory file, a list of
+    files or a list of arrays."""
+    if poses is None:
+        return [], []
+    if isinstance(poses, (str, _os.PathLike)):
+        return [_path(poses, what)], []
+    poses = list(poses)
+    if all(_is_array(p) for p in poses):
+        return [], [_np.asarray(p, dtype=float) for p in poses]
+    if all(isinstance(p, (str, _os.PathLike)) for p in poses):
+        return [_path(p, "{}[{}]".format(what, k)) for k, p in enumerate(poses)], []
+    raise UsageError("poses: a trajectory file, a list of pose files, or a list of 4x4 arrays")
+
+
+def _per_view(value, n, what):
+    values = list(value) if isinstance(value, (list, tuple)) else [value] * n
+    if len(values) != n:
+        raise UsageError("{}: one for every view, or one for all ({} views)".format(what, n))
+    return values
+
+
+def segment(input, K=None, rgb=None, depth_scale=None, intrinsics=None, poses=None, **options):
     """Finds the table and the objects on it (``graspga segment``): input as for
-    :meth:`Planner.plan`; options those of ``graspga segment`` (e.g. ``voxel=0.004``,
-    ``up=(0, -1, 0)``, ``no_table=True``, ``object="largest"``). Returns a :class:`Scene`.
+    :meth:`Planner.plan`, several views included (a list, with ``poses``; the scene is then
+    in the first view's camera frame, ``Scene.X_WF`` its pose in the views' world); options
+    those of ``graspga segment`` (e.g. ``voxel=0.004``, ``up=(0, -1, 0)``, ``no_table=True``,
+    ``object="largest"``). Returns a :class:`Scene`.
     """
     args = option_args(options)
+    if isinstance(input, (list, tuple)):
+        views = list(input)
+        if len(views) < 2:
+            raise UsageError("several views: give at least 2 (got {})".format(len(views)))
+        files, matrices = _view_poses(poses)
+        if all(_is_array(v) for v in views):
+            if not matrices or len(matrices) != len(views):
+                raise UsageError("views given as arrays need poses=[X_WC, ...]: one 4x4 camera pose per view")
+            Ks = [None if k is None else _np.asarray(k, dtype=float) for k in _per_view(K, len(views), "K")]
+            rgbs = [None if c is None else _np.asarray(c) for c in _per_view(rgb, len(views), "rgb")]
+            d = _core.segment_view_arrays([_np.asarray(v) for v in views], Ks, rgbs, matrices, args,
+                                          1000.0 if depth_scale is None else float(depth_scale))
+        elif any(_is_array(v) for v in views):
+            raise UsageError("several views: all files or all arrays, not both")
+        else:
+            d = _core.segment_views([_path(v, "input[{}]".format(k)) for k, v in enumerate(views)], files, matrices,
+                                    args, "" if intrinsics is None else _path(intrinsics, "intrinsics"),
+                                    None if depth_scale is None else float(depth_scale))
+        return Scene(d)
+    if poses is not None:
+        raise UsageError("poses: for several views (give input as a list of views)")
     if _is_array(input):
         d = _core.segment_arrays(_np.asarray(input), args, None if K is None else _np.asarray(K, dtype=float),
                                  None if rgb is None else _np.asarray(rgb),

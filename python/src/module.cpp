@@ -170,6 +170,25 @@ PerceptionOptions segment_options(const std::vector<std::string>& args, const st
   return po;
 }
 
+/// The same for several views in files (`pose_files` as the CLI's --poses).
+PerceptionOptions segment_views_options(const std::vector<std::string>& args, const std::vector<std::string>& paths,
+                                        const std::vector<std::string>& pose_files, std::optional<double> depth_scale) {
+  if (paths.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 inputs");
+  CLI::App app{"graspga"};
+  SegmentOptions o;
+  add_segment_command(app, o);
+  std::vector<std::string> all = {"segment", paths[0], "--out", "<none>"};
+  all.insert(all.end(), args.begin(), args.end());
+  parse_args(app, all);
+  if (!o.config.empty()) apply_config_file(*o.command, o.config);
+  PerceptionOptions po = o.perception;
+  po.inputs = paths;
+  po.poses = pose_files;
+  if (depth_scale) po.input.depth_units_per_m = *depth_scale;
+  po.finalize();
+  return po;
+}
+
 // --- arrays -----------------------------------------------------------------------------------
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
@@ -328,6 +347,14 @@ py::dict scene_dict(const Perceived& p) {
   d["target_error"] = p.target_error;
   d["warnings"] = p.warnings;
   d["points"] = c.size();
+  if (!p.views.empty()) {  // several views: F (the first camera's frame, the scene's frame) in W
+    py::array_t<double> X({py::ssize_t{4}, py::ssize_t{4}});
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) X.mutable_at(i, j) = p.X_WF(i, j);
+    d["X_WF"] = X;
+  } else {
+    d["X_WF"] = py::none();
+  }
   d["organized"] = c.organized();
   return d;
 }
@@ -492,6 +519,52 @@ PYBIND11_MODULE(_graspga, m) {
         return scene_dict(p);
       },
       py::arg("data"), py::arg("args"), py::arg("K") = py::none(), py::arg("rgb") = py::none(),
+      py::arg("depth_scale") = 1000.0);
+
+  m.def(
+      "segment_views",
+      [](const std::vector<std::string>& paths, const std::vector<std::string>& pose_files,
+         const py::list& pose_matrices, const std::vector<std::string>& args, const std::string& intrinsics,
+         std::optional<double> depth_scale) {
+        const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);
+        Perceived p;
+        {
+          py::gil_scoped_release release;
+          std::vector<std::string> all = args;
+          if (!intrinsics.empty()) all.insert(all.end(), {"--intrinsics", intrinsics});
+          const PerceptionOptions po = segment_views_options(all, paths, pose_files, depth_scale);
+          p = X_WC.empty() ? perceive_options(po)
+                           : perceive_views(po.view_specs(), X_WC, po.fusion, po.seg, po.selector());
+        }
+        return scene_dict(p);
+      },
+      py::arg("paths"), py::arg("pose_files"), py::arg("pose_matrices"), py::arg("args"), py::arg("intrinsics") = "",
+      py::arg("depth_scale") = py::none());
+  m.def(
+      "segment_view_arrays",
+      [](const py::list& data, const py::list& Ks, const py::list& rgbs, const py::list& pose_matrices,
+         const std::vector<std::string>& args, double depth_scale) {
+        if (data.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 arrays");
+        if (pose_matrices.size() != data.size())
+          throw Error(ErrorKind::kBadInput, std::to_string(data.size()) + " views given as arrays with " +
+                                                std::to_string(pose_matrices.size()) +
+                                                " poses: give poses=[X_WC, ...], one 4 x 4 camera pose per view");
+        std::vector<LoadedInput> views;
+        std::vector<std::string> names;
+        for (std::size_t k = 0; k < data.size(); ++k) {
+          views.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
+          names.push_back("view " + std::to_string(k));
+        }
+        const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);
+        Perceived p;
+        {
+          py::gil_scoped_release release;
+          const PerceptionOptions po = segment_options(args, "", std::nullopt);
+          p = perceive_loaded_views(std::move(views), X_WC, names, po.fusion, po.seg, po.selector());
+        }
+        return scene_dict(p);
+      },
+      py::arg("data"), py::arg("K"), py::arg("rgb"), py::arg("pose_matrices"), py::arg("args"),
       py::arg("depth_scale") = 1000.0);
 
   m.def(

@@ -167,3 +167,25 @@ def test_several_views_as_files_or_arrays_with_their_poses(tmp_path):
         planner.plan([graspga.load_depth(v) for v in views], K=K, poses=[X_WC[0], 2 * X_WC[1]])
     with pytest.raises(graspga.UsageError, match="several views"):
         graspga.Planner(frame="world").plan(views[0])
+
+
+def test_segment_takes_several_views(tmp_path):
+    import subprocess
+    from conftest import BUILD
+    subprocess.run([os.path.join(BUILD, "bin", "graspga-make-scenes"), "--out", str(tmp_path / "s"), "--objects",
+                    "glass", "--views-per-scene", "2", "--no-pcd"], check=True, stdout=subprocess.DEVNULL)
+    scene = tmp_path / "s" / "glass_mv2"
+    views = [str(scene / "view_0" / "depth.png"), str(scene / "view_1" / "depth.png")]
+    X_WC = _tum_poses(scene / "trajectory.txt")
+    K = graspga.load_intrinsics(str(scene / "view_0" / "camera_info.yaml"))
+    files = graspga.segment(views, poses=X_WC)
+    arrays = graspga.segment([graspga.load_depth(v) for v in views], K=K, poses=X_WC)
+    assert len(files.objects) == len(arrays.objects) == 1
+    np.testing.assert_array_equal(files.objects[0].points_C, arrays.objects[0].points_C)
+    np.testing.assert_allclose(files.X_WF, X_WC[0], atol=1e-6)  # the first camera (re-orthonormalised)
+    # Fused, the glass has more points than one view gives.
+    one = graspga.segment(views[0])
+    assert one.X_WF is None
+    assert len(files.objects[0].points_C) > len(one.objects[0].points_C)
+    with pytest.raises(graspga.UsageError, match="need poses"):
+        graspga.segment([graspga.load_depth(v) for v in views], K=K)
