@@ -641,7 +641,6 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   };
   std::vector<Scored> scored;
   PclCloud::Ptr remaining = cloud;
-  std::string tried;
   const int max_planes = std::max(1, params.plane.max_candidates);
   for (int attempt = 0; attempt < max_planes; ++attempt) {
     auto t1 = Clock::now();
@@ -668,9 +667,6 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
       // A camera's own view never stands on its support: a plane through the sensor is seen edge-on.
       if (input.organized() && oriented.plane.d < 0.05f) continue;
       ClusterOutcome o = find_objects(cloud, oriented, params, tolerance, ctx);
-      tried += (tried.empty() ? "" : "; ") + std::to_string(oriented.plane.inlier_count) + " inliers, " +
-               std::to_string(o.above_points) + " points above, " + std::to_string(o.clusters_total) + " clusters, " +
-               std::to_string(o.objects.size()) + " standing on it within the size bounds";
       scored.push_back({std::move(oriented), std::move(o)});
     }
     scene.times.cluster_ms += ms_since(t2);
@@ -734,6 +730,18 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     c.furniture = o.furniture;
     scene.candidates.push_back(c);
   }
+  // What was tried, for an error: how many planes (each side counted), and the largest's
+  // counts (one clause, not one per plane: a cloud of an object alone tries eight).
+  auto tried = [&] {
+    std::size_t top = 0;
+    for (std::size_t i = 1; i < scored.size(); ++i)
+      if (scored[i].plane.plane.inlier_count > scored[top].plane.plane.inlier_count) top = i;
+    const ClusterOutcome& o = scored[top].outcome;
+    return std::to_string(scored.size()) + (scored.size() == 1 ? " plane" : " planes") +
+           " tried; the largest: " + std::to_string(scored[top].plane.plane.inlier_count) + " inliers, " +
+           std::to_string(o.above_points) + " points above it in " + std::to_string(o.clusters_total) + " clusters, " +
+           std::to_string(o.objects.size()) + " of them within the size bounds";
+  };
   const PlaneCandidate& chosen = scored[best].plane;
   ClusterOutcome& outcome = scored[best].outcome;
   scene.plane = chosen.plane;
@@ -744,14 +752,14 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   if (auto_up &&
       std::none_of(scored.begin(), scored.end(), [](const Scored& c) { return !c.outcome.objects.empty(); }) &&
       scored[0].plane.plane.normal_C.dot(Eigen::Vector3f(0, -1, 0)) < std::cos(75 * M_PI / 180))
-    throw Error(ErrorKind::kNoPlane, "no support plane: no object stands on any of the " +
-                                         std::to_string(scored.size()) + " planes found (" + tried +
+    throw Error(ErrorKind::kNoPlane, "no support plane: no object stands on any plane found (" + tried() +
                                          "); is there a table in view? see --up, --crop, --max-range, --no-table");
   if (outcome.objects.empty())
-    throw Error(ErrorKind::kNoObject, "a support plane was found but no object on it (" + tried + "; size bounds " +
-                                          std::to_string(params.cluster.min_extent_m) + ".." +
-                                          std::to_string(params.cluster.max_extent_m) + " m, at least " +
-                                          std::to_string(params.cluster.min_points) + " points)");
+    throw Error(ErrorKind::kNoObject,
+                "a support plane was found but no object on it (" + tried() + "; size bounds " +
+                    std::to_string(static_cast<int>(std::lround(1000 * params.cluster.min_extent_m))) + ".." +
+                    std::to_string(static_cast<int>(std::lround(1000 * params.cluster.max_extent_m))) +
+                    " mm, at least " + std::to_string(params.cluster.min_points) + " points)");
   {  // The one line that says which plane was taken and why, and the doubts about it.
     const Eigen::Vector3f& n = scene.plane.normal_C;
     char line[400];
