@@ -8,6 +8,7 @@
 #include <future>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -294,15 +295,19 @@ std::string convergence_csv(const OptimizerResult& result) {
 }
 
 void save_convergence_plot(const std::string& path, const OptimizerResult& result, const std::string& hand) {
-  PlotSeries best{"best so far", {}, {}, {200, 40, 40}}, on{"on-line", {}, {}, {40, 90, 200}},
+  // The restarts follow one another in the history, each with its own best so far (the CSV
+  // keeps them); the plot's line is the best over all runs so far, which only goes down.
+  PlotSeries best{"best so far (all runs)", {}, {}, {200, 40, 40}}, on{"on-line", {}, {}, {40, 90, 200}},
       off{"off-line", {}, {}, {40, 160, 60}};
+  double overall = std::numeric_limits<double>::infinity();
   for (const auto& h : result.history) {
     for (auto* s : {&best, &on, &off}) s->x.push_back(static_cast<double>(h.evaluations));
-    best.y.push_back(h.best_so_far);
+    overall = std::min(overall, h.best_so_far);
+    best.y.push_back(overall);
     on.y.push_back(h.online);
     off.y.push_back(h.offline);
   }
-  save_line_plot(path, result.planner + ", " + hand + ": fitness (Q in mm; +1000 while colliding)", "evaluations",
+  save_line_plot(path, result.planner + ", " + hand + ": fitness (mm: Q less the objective's reward; +1000 while colliding)", "evaluations",
                  "fitness", {best, on, off}, 120.0);
 }
 

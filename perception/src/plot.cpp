@@ -15,18 +15,26 @@ void save_line_plot(const std::string& path, const std::string& title, const std
                     const std::string& ylabel, const std::vector<PlotSeries>& series, double ymax) {
   const int W = 900, H = 560, L = 80, R = 20, T = 40, B = 60;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  double xmax = 0, ylargest = 0;
+  double xmax = 0, ylargest = 0, ysmallest = 0;
   for (const auto& s : series) {
     for (double v : s.x) xmax = std::max(xmax, v);
-    for (double v : s.y) ylargest = std::max(ylargest, v);
+    for (double v : s.y) {
+      ylargest = std::max(ylargest, v);
+      ysmallest = std::min(ysmallest, v);
+    }
   }
   if (ymax <= 0) ymax = ylargest > 0 ? ylargest * 1.05 : 1.0;
+  // Below 0 when the data go there (a fitness with a reward subtracted), at most as far down
+  // as the axis goes up.
+  const double ymin = std::max(-ymax, 1.05 * ysmallest);
   if (xmax <= 0) xmax = 1;
   auto px = [&](double x) { return L + static_cast<int>((W - L - R) * x / xmax); };
-  auto py = [&](double y) { return H - B - static_cast<int>((H - T - B) * std::min(y, ymax) / ymax); };
+  auto py = [&](double y) {
+    return H - B - static_cast<int>((H - T - B) * (std::clamp(y, ymin, ymax) - ymin) / (ymax - ymin));
+  };
   cv::rectangle(img, {L, T}, {W - R, H - B}, cv::Scalar(0, 0, 0), 1);
   for (int k = 0; k <= 5; ++k) {
-    const double y = ymax * k / 5, x = xmax * k / 5;
+    const double y = ymin + (ymax - ymin) * k / 5, x = xmax * k / 5;
     cv::line(img, {L, py(y)}, {W - R, py(y)}, cv::Scalar(225, 225, 225), 1);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3g", y);
