@@ -1,5 +1,6 @@
 // Segmentation overlay drawing (OpenCV stays here).
 #include <stdexcept>
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -57,6 +58,10 @@ RgbImage draw_label_overlay(const LoadedInput& input, const std::vector<std::uin
         seen[l] = true;
       }
     }
+  // Each label above its box's corner, inside the image, and moved down past the labels
+  // already placed that it would cover (boxes that share a corner: a small object beside a
+  // large one's top edge).
+  std::vector<cv::Rect> placed;
   for (int l = 2; l <= max_label; ++l) {
     if (!seen[static_cast<std::size_t>(l)]) continue;
     const bool target = l - 2 == target_id;
@@ -64,8 +69,21 @@ RgbImage draw_label_overlay(const LoadedInput& input, const std::vector<std::uin
     cv::rectangle(img, boxes[l], target ? cv::Scalar(255, 255, 255) : cv::Scalar(col[0], col[1], col[2]),
                   target ? 2 : 1);
     const std::string text = "object " + std::to_string(l - 2) + (target ? " (target)" : "");
-    cv::putText(img, text, cv::Point(boxes[l].x, std::max(12, boxes[l].y - 4)), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    cv::Rect r(std::clamp(boxes[l].x, 0, std::max(0, W - size.width - 2)), std::max(0, boxes[l].y - 4 - size.height),
+               size.width, size.height + baseline);
+    for (bool moved = true; moved && r.y + r.height < H;) {
+      moved = false;
+      for (const auto& q : placed)
+        if ((r & q).area() > 0) {
+          r.y = q.y + q.height + 1;
+          moved = true;
+        }
+    }
+    placed.push_back(r);
+    cv::putText(img, text, cv::Point(r.x, r.y + size.height), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255),
+                1, cv::LINE_AA);
   }
   RgbImage out;
   out.width = W;
