@@ -406,7 +406,9 @@ int main(int argc, char** argv) {
               const Eigen::Vector3f& p =
                   surface[static_cast<std::size_t>(U(rng) * static_cast<double>(surface.size() - 1))];
               const Eigen::Vector3d n = truth.sdf.normal(p, 0.002f).cast<double>();
-              Eigen::Vector3d tilt = Eigen::Vector3d(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5).cross(n);
+              // One draw per declarator (argument order is the compiler's; GCC's kept).
+              const double tz = U(rng) - 0.5, ty = U(rng) - 0.5, tx = U(rng) - 0.5;
+              Eigen::Vector3d tilt = Eigen::Vector3d(tx, ty, tz).cross(n);
               if (tilt.norm() < 1e-9) tilt = n.unitOrthogonal();
               const Eigen::Vector3d a = Eigen::AngleAxisd(M_PI / 6 * U(rng), tilt.normalized()) * (-n);
               Eigen::Isometry3d X_OA = Eigen::Isometry3d::Identity();

@@ -317,8 +317,12 @@ MultiViewPoses multi_view_poses(const SceneSpec& spec, const MultiViewParams& p,
     out.X_WC_given.push_back(out.X_WC_true.back().cast<double>());
   }
   auto draw = [&rng](double sigma_m, double sigma_deg) {
-    const Eigen::Vector3d dt(normal(rng), normal(rng), normal(rng));
-    const Eigen::Vector3d dr(normal(rng), normal(rng), normal(rng));
+    // One draw per declarator: a constructor's arguments are evaluated in an order the
+    // language leaves open (GCC right to left, clang left to right), so Vector3d(normal(rng),
+    // normal(rng), normal(rng)) gave each compiler other poses. GCC's order, kept: z first.
+    const double tz = normal(rng), ty = normal(rng), tx = normal(rng);
+    const double rz = normal(rng), ry = normal(rng), rx = normal(rng);
+    const Eigen::Vector3d dt(tx, ty, tz), dr(rx, ry, rz);
     Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
     if (dr.norm() > 0)
       D.linear() = Eigen::AngleAxisd(dr.norm() * sigma_deg * M_PI / 180, dr.normalized()).toRotationMatrix();
