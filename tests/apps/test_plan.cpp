@@ -221,8 +221,7 @@ TEST(Plan, SeveralViewsWithTheirPosesFileOrTrajectory) {
   // The output frame is the first camera's: the target's centroid in it is in front of it.
   EXPECT_GT(a["object"]["X_CO"]["position_m"][2].get<double>(), 0.5);
 
-  // --frame world: the same plan with every pose in W only. The generator's table is W's
-  // z = 0 plane and its object stands on it at the origin.
+  // --frame world: the same plan with every pose in W only: X_WF times the camera run's.
   r = graspga("plan " + v0 + " " + v1 + " --frame world --out " + d + "/w --evaluations 20000 --threads 1 --seed 2 -q");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto w = load(d + "/w/grasps.json");
@@ -235,12 +234,23 @@ TEST(Plan, SeveralViewsWithTheirPosesFileOrTrajectory) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) in_w(i, j) = w["pregrasps"][0]["pose_world"]["matrix"][i][j].get<double>();
   EXPECT_TRUE(in_w.isApprox(world, 1e-9));  // the camera run's *_world pose
-  const auto& plane = w["table_plane_W"];
-  EXPECT_GT(plane[2].get<double>(), 0.99);             // up: W's z
-  EXPECT_LT(std::abs(plane[3].get<double>()), 0.003);  // through W's origin
-  EXPECT_LT(std::hypot(w["object"]["X_WO"]["position_m"][0].get<double>(),
-                       w["object"]["X_WO"]["position_m"][1].get<double>()),
-            0.01);
+  Eigen::Matrix4d X_WO, X_CO;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      X_WO(i, j) = w["object"]["X_WO"]["matrix"][i][j].get<double>();
+      X_CO(i, j) = a["object"]["X_CO"]["matrix"][i][j].get<double>();
+    }
+  EXPECT_TRUE((X_WF * X_CO).isApprox(X_WO, 1e-9));
+  // The table: the camera run's plane moved into W (its normal, and a point of it).
+  const auto& pc = a["table_plane_C"];
+  const auto& pw = w["table_plane_W"];
+  const Eigen::Vector3d n_C(pc[0].get<double>(), pc[1].get<double>(), pc[2].get<double>());
+  const Eigen::Vector3d n_W(pw[0].get<double>(), pw[1].get<double>(), pw[2].get<double>());
+  const Eigen::Matrix3d R_WF = X_WF.topLeftCorner<3, 3>();
+  const Eigen::Vector3d on_W = R_WF * (-pc[3].get<double>() * n_C) + X_WF.topRightCorner<3, 1>();
+  EXPECT_TRUE((R_WF * n_C).isApprox(n_W, 1e-9));
+  EXPECT_NEAR(n_W.dot(on_W) + pw[3].get<double>(), 0.0, 1e-6);  // X_WF: 9 digits in the file
+  EXPECT_GT(n_W.z(), 0.99);  // the generator's table is level in W (up to the given poses' error)
   // Only several views have a world.
   r = graspga("plan " + v0 + " --frame world --out " + d + "/w1 -q");
   EXPECT_EQ(r.code, 2) << r.out;
