@@ -26,6 +26,7 @@ struct WrenchQuality {
   bool force_closure = false;
   double epsilon = 0;  ///< 0 when the origin is not strictly inside the hull
   double volume = 0;
+  bool has_volume = false;  ///< volume was computed (wrench_quality(..., volume = true))
   int wrenches = 0;
   /// Signed: epsilon in force closure; otherwise minus how far the origin lies beyond the
   /// hull's farthest facet plane (a lower bound of its distance to the hull), and -1 when
@@ -40,9 +41,11 @@ struct WrenchQuality {
 };
 
 /// @param centre_O the object's centre of mass (torque origin); @param radius_m the largest
-/// distance from it to the surface (torque scale).
+/// distance from it to the surface (torque scale). @param volume whether to compute the
+/// volume too (about a tenth more time; epsilon, margin and the weakest direction are the
+/// same without it).
 WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
-                             double radius_m, const WrenchQualityParams& params = {});
+                             double radius_m, const WrenchQualityParams& params = {}, bool volume = true);
 
 /// An upper bound of wrench_quality(...).epsilon that needs no hull: the smallest support
 /// function value h(u) = max_i w_i . u found over unit 6D directions u by a local search
