@@ -5,9 +5,10 @@
 # planned by both binaries one after the other, alternating which goes first, REPEATS
 # times. Prints each binary's median and slowest scene time (the median of its repeats per
 # scene), the ratio of the medians, and whether the two wrote the same grasps.json (timings
-# aside, and the dotted keys in PLAN_SPEED_IGNORE, e.g. a key the old binary did not write).
+# aside, and the dotted keys in PLAN_SPEED_IGNORE, e.g. a key the old binary did not write;
+# numbers to PLAN_SPEED_TOL relative).
 # Usage:
-#   [PLAN_SPEED_IGNORE=frames.output] bash bench/plan_speed.sh OLD_GRASPGA NEW_GRASPGA [HAND] [VIEWS] [REPEATS]
+#   [PLAN_SPEED_IGNORE=frames.output] [PLAN_SPEED_TOL=1e-12] bash bench/plan_speed.sh OLD_GRASPGA NEW_GRASPGA [HAND] [VIEWS] [REPEATS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old=$1
@@ -57,6 +58,17 @@ for which in ("old", "new"):
     print("{}: {} scenes, hand {}: median {:.2f} s, slowest {:.2f} s ({})".format(
         which, len(scene), hand, summary[which], scene[slow], slow))
 print("new / old median: {:.2f}".format(summary["new"] / summary["old"]))
+# Numbers equal to PLAN_SPEED_TOL relative (default 0: exactly), e.g. 1e-12 for a change
+# that computes the same values in another order.
+tol = float(os.environ.get("PLAN_SPEED_TOL", "0"))
+def same_doc(a, b):
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_doc(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same_doc(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or abs(a - b) <= tol * max(abs(a), abs(b))
+    return a == b
 same = differ = 0
 for name in sorted(per["old"]):
     docs = []
@@ -77,7 +89,7 @@ for name in sorted(per["old"]):
             if isinstance(d, dict):
                 d.pop(last, None)
         docs.append(j)
-    if docs[0] == docs[1]:
+    if same_doc(docs[0], docs[1]):
         same += 1
     else:
         differ += 1

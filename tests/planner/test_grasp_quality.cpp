@@ -146,6 +146,54 @@ TEST(WrenchQuality, SymmetricSphereGraspsHaveClosureWithTheRightEpsilon) {
             wrench_quality(grasps[1], Eigen::Vector3d::Zero(), 1.0, hi).epsilon);
 }
 
+TEST(WrenchQuality, VolumeIsOptionalAndTheRestTheSame) {
+  const auto g = on_sphere({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}});
+  const WrenchQuality with = wrench_quality(g, Eigen::Vector3d::Zero(), 1.0, {}, true);
+  const WrenchQuality without = wrench_quality(g, Eigen::Vector3d::Zero(), 1.0, {}, false);
+  ASSERT_TRUE(with.force_closure);
+  EXPECT_TRUE(with.has_volume);
+  EXPECT_GT(with.volume, 0);
+  EXPECT_FALSE(without.has_volume);
+  EXPECT_EQ(without.volume, 0);
+  EXPECT_EQ(without.force_closure, with.force_closure);
+  EXPECT_EQ(without.epsilon, with.epsilon);
+  EXPECT_EQ(without.margin, with.margin);
+  EXPECT_EQ(without.weakest_direction, with.weakest_direction);
+}
+
+TEST(WrenchQuality, RepeatedAndCoplanarContactsGiveTheSameHull) {
+  // Degenerate wrench sets as closed hands make them: a contact found twice (two hand
+  // points on one object point), and four contacts on each of two opposite box faces (all
+  // of a face's cone edges on common planes). Hull without pre-merging, or its fallback:
+  // the epsilon of the set without repeats, and the support function's minimum.
+  const double s = std::sqrt(3.0) / 2;
+  auto three = on_sphere({{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}});
+  auto repeated = three;
+  repeated.push_back(three[0]);
+  repeated.push_back(three[2]);
+  const WrenchQuality a = wrench_quality(three, Eigen::Vector3d::Zero(), 1.0);
+  const WrenchQuality b = wrench_quality(repeated, Eigen::Vector3d::Zero(), 1.0);
+  ASSERT_TRUE(a.force_closure);
+  ASSERT_TRUE(b.force_closure);
+  EXPECT_NEAR(b.epsilon, a.epsilon, 1e-12);
+  EXPECT_NEAR(b.volume, a.volume, 1e-9 * a.volume);
+  std::vector<GraspContact> box;
+  for (double side : {1.0, -1.0})
+    for (double y : {-0.02, 0.02})
+      for (double z : {-0.02, 0.02}) {
+        GraspContact c;
+        c.p_O = Eigen::Vector3d(0.03 * side, y, z);
+        c.n_O = Eigen::Vector3d(side, 0, 0);
+        box.push_back(c);
+      }
+  WrenchQualityParams p;
+  p.friction = 0.5;
+  const WrenchQuality q = wrench_quality(box, Eigen::Vector3d::Zero(), 0.05, p);
+  ASSERT_TRUE(q.force_closure);
+  EXPECT_GT(q.epsilon, 0);
+  EXPECT_LE(q.epsilon, epsilon_upper_bound(box, Eigen::Vector3d::Zero(), 0.05, p) + 1e-12);
+}
+
 TEST(WrenchQuality, MarginIsEpsilonInClosureAndSaysHowFarOutsideOtherwise) {
   const double s = std::sqrt(3.0) / 2;
   const auto three = on_sphere({{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}});

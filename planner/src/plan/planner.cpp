@@ -69,9 +69,10 @@ double closure_bound(const Evaluator& ev, const WrenchQualityParams& wrench, con
   return epsilon_upper_bound(closed.contacts, ev.object().centre_O, torque_radius(ev), wrench, stop_at, hint);
 }
 
-/// The executed grasp's wrench space, from its hull (qhull, 5-45 ms).
-void build_wrench_hull(const Evaluator& ev, const WrenchQualityParams& wrench, PlannedGrasp& g) {
-  g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, torque_radius(ev), wrench);
+/// The executed grasp's wrench space, from its hull (qhull, 2-20 ms); its volume only when
+/// asked (the ranking needs epsilon alone; the grasps reported get their volume at the end).
+void build_wrench_hull(const Evaluator& ev, const WrenchQualityParams& wrench, PlannedGrasp& g, bool volume) {
+  g.quality = wrench_quality(g.closed.contacts, ev.object().centre_O, torque_radius(ev), wrench, volume);
   g.wrench_hull = true;
 }
 
@@ -85,7 +86,7 @@ void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const WrenchQ
   g.closed_collision_free = !fcl.check(g.closed.state).any();
   g.closure_bound = bound;
   if (g.closed_collision_free && g.closure_bound > 0) {
-    build_wrench_hull(ev, wrench, g);
+    build_wrench_hull(ev, wrench, g, false);
   } else {
     g.quality = WrenchQuality{};
     g.quality.wrenches = static_cast<int>(g.closed.contacts.size()) * wrench.cone_edges;
@@ -294,8 +295,11 @@ PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const 
     }
   }
   if (out.grasps.size() > sel.top) out.grasps.resize(sel.top);
-  for (auto& g : out.grasps)  // the reported grasps' wrench spaces in full (volume, margin)
-    if (!g.wrench_hull) build_wrench_hull(ev, wrench, g);
+  // The reported grasps' wrench spaces in full (volume, margin), in parallel.
+  parallel_for(out.grasps.size(), out.threads, [&](std::size_t i, std::size_t) {
+    PlannedGrasp& g = out.grasps[i];
+    if (!g.wrench_hull || !g.quality.has_volume) build_wrench_hull(ev, wrench, g, true);
+  });
   out.search_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   diagnose(problem, params, out);
   out.finish_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
