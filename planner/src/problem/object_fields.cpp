@@ -55,35 +55,39 @@ void dt1d(const float* f, const std::int32_t* label, int n, float* d, std::int32
 
 /// Separable 3D transform: f holds 0 at seeded cells (label = seed id), inf elsewhere.
 void edt3d(const GridSpec& g, std::vector<float>& f, std::vector<std::int32_t>& label) {
-  std::vector<int> v;
-  std::vector<float> z, fin, dout;
-  std::vector<std::int32_t> lin, lout;
   for (int axis = 0; axis < 3; ++axis) {
     const int n = g.dims[axis];
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    fin.resize(static_cast<std::size_t>(n));
-    dout.resize(static_cast<std::size_t>(n));
-    lin.resize(static_cast<std::size_t>(n));
-    lout.resize(static_cast<std::size_t>(n));
-    for (int ib = 0; ib < g.dims[b]; ++ib)
-      for (int ia = 0; ia < g.dims[a]; ++ia) {
-        Eigen::Vector3i c;
-        c[a] = ia;
-        c[b] = ib;
-        for (int i = 0; i < n; ++i) {
-          c[axis] = i;
-          const std::size_t k = g.linear(c);
-          fin[static_cast<std::size_t>(i)] = f[k];
-          lin[static_cast<std::size_t>(i)] = label[k];
+    // The lines along `axis` are independent: those of planes ib in [b0, b1).
+    auto lines = [&](int b0, int b1) {
+      std::vector<int> v;
+      std::vector<float> z, fin(static_cast<std::size_t>(n)), dout(static_cast<std::size_t>(n));
+      std::vector<std::int32_t> lin(static_cast<std::size_t>(n)), lout(static_cast<std::size_t>(n));
+      for (int ib = b0; ib < b1; ++ib)
+        for (int ia = 0; ia < g.dims[a]; ++ia) {
+          Eigen::Vector3i c;
+          c[a] = ia;
+          c[b] = ib;
+          for (int i = 0; i < n; ++i) {
+            c[axis] = i;
+            const std::size_t k = g.linear(c);
+            fin[static_cast<std::size_t>(i)] = f[k];
+            lin[static_cast<std::size_t>(i)] = label[k];
+          }
+          dt1d(fin.data(), lin.data(), n, dout.data(), lout.data(), v, z);
+          for (int i = 0; i < n; ++i) {
+            c[axis] = i;
+            const std::size_t k = g.linear(c);
+            f[k] = dout[static_cast<std::size_t>(i)];
+            label[k] = lout[static_cast<std::size_t>(i)];
+          }
         }
-        dt1d(fin.data(), lin.data(), n, dout.data(), lout.data(), v, z);
-        for (int i = 0; i < n; ++i) {
-          c[axis] = i;
-          const std::size_t k = g.linear(c);
-          f[k] = dout[static_cast<std::size_t>(i)];
-          label[k] = lout[static_cast<std::size_t>(i)];
-        }
-      }
+    };
+    // Half the lines on another thread (each line is computed alone: the same field).
+    const int mid = g.dims[b] / 2;
+    auto second = std::async(std::launch::async, lines, mid, g.dims[b]);
+    lines(0, mid);
+    second.get();
   }
 }
 
