@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <sstream>
 
 #include "graspga/core/error.hpp"
@@ -382,6 +383,20 @@ struct SlideResult {
   double before = 0, after = 0;                         ///< share of points in conflict
 };
 
+/// out[i] = f(i) for i in [0, n), the second half on another thread (f(i) depends on i
+/// alone: the same values as one loop).
+template <class T, class F>
+std::vector<T> evaluate_all(std::size_t n, F&& f) {
+  std::vector<T> out(n);
+  auto part = [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) out[i] = f(i);
+  };
+  auto second = std::async(std::launch::async, part, n / 2, n);
+  part(0, n / 2);
+  second.get();
+  return out;
+}
+
 /// The free-space search of fuse_views(): view k's object points `mine` (in F) and the
 /// earlier views' `others` against each other's free space, over slides of +-slide_range_m
 /// along the table and turns of +-slide_range_deg about its normal through the objects'
@@ -432,10 +447,10 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
               nr = static_cast<int>(std::lround(range_deg / step_deg));
     for (int a = -nr; a <= nr; ++a)
       for (int i = -nt; i <= nt; ++i)
-        for (int j = -nt; j <= nt; ++j) {
-          const double x = x0 + i * step_m, y = y0 + j * step_m, yaw = yaw0 + a * step_deg;
-          all.push_back({x, y, yaw, conflicts(pose(x, y, yaw))});
-        }
+        for (int j = -nt; j <= nt; ++j) all.push_back({x0 + i * step_m, y0 + j * step_m, yaw0 + a * step_deg, 0});
+    const std::vector<int> cost =
+        evaluate_all<int>(all.size(), [&](std::size_t q) { return conflicts(pose(all[q].x, all[q].y, all[q].yaw)); });
+    for (std::size_t q = 0; q < all.size(); ++q) all[q].cost = cost[q];
     int best = all[0].cost;
     for (const auto& q : all) best = std::min(best, q.cost);
     const int margin = std::max(2, best / 20);
@@ -470,16 +485,17 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
     };
     double best = hinge(pose(fine.x, fine.y, fine.yaw));
     const double step = R / 100, astep = A / 16;
+    std::vector<Cand> around;
     for (int a = -2; a <= 2; ++a)
       for (int i = -6; i <= 6; ++i)
-        for (int j = -6; j <= 6; ++j) {
-          const double x = fine.x + i * step, y = fine.y + j * step, yaw = fine.yaw + a * astep;
-          const double h = hinge(pose(x, y, yaw));
-          if (h < best) {
-            best = h;
-            last = {x, y, yaw, 0};
-          }
-        }
+        for (int j = -6; j <= 6; ++j) around.push_back({fine.x + i * step, fine.y + j * step, fine.yaw + a * astep, 0});
+    const std::vector<double> h = evaluate_all<double>(
+        around.size(), [&](std::size_t q) { return hinge(pose(around[q].x, around[q].y, around[q].yaw)); });
+    for (std::size_t q = 0; q < around.size(); ++q)
+      if (h[q] < best) {
+        best = h[q];
+        last = around[q];
+      }
   }
   const Eigen::Isometry3f T = pose(last.x, last.y, last.yaw);
   const int at_end = conflicts(T);
