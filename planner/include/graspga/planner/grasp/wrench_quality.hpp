@@ -52,7 +52,7 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
 /// (the 72 wrench_directions() as starts, then projected gradient descent on a smoothed
 /// maximum from the best three). Every unit u gives h(u) >= epsilon, so the bound is valid
 /// however the search ends; a value <= 0 proves that the grasp is not in force closure. The
-/// search stops as soon as it finds a value <= stop_at. 0.1-0.4 ms, against 5-60 ms for the
+/// search stops as soon as it finds a value <= stop_at. 0.1-0.4 ms, against 2-40 ms for the
 /// hull; meant to skip hulls that cannot matter.
 ///
 /// @param hint a unit 6D direction tried first (a similar grasp's
