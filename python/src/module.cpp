@@ -292,6 +292,29 @@ std::vector<Eigen::Isometry3d> poses_from(const py::list& poses) {
   return out;
 }
 
+/// Several views given as arrays (read from numpy: the GIL held), with one 4 x 4 pose X_WC
+/// each; at least two.
+struct ArrayViews {
+  std::vector<LoadedInput> views;
+  std::vector<std::string> names;  ///< "view 0", "view 1", ...
+  std::vector<Eigen::Isometry3d> X_WC;
+};
+ArrayViews views_from_arrays(const py::list& data, const py::list& Ks, const py::list& rgbs,
+                             const py::list& pose_matrices, double depth_scale) {
+  if (data.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 arrays");
+  if (pose_matrices.size() != data.size())
+    throw Error(ErrorKind::kBadInput, std::to_string(data.size()) + " views given as arrays with " +
+                                          std::to_string(pose_matrices.size()) +
+                                          " poses: give poses=[X_WC, ...], one 4 x 4 camera pose per view");
+  ArrayViews v;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    v.views.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
+    v.names.push_back("view " + std::to_string(k));
+  }
+  v.X_WC = poses_from(pose_matrices);
+  return v;
+}
+
 py::array_t<float> points_array(const std::vector<Eigen::Vector3f>& pts) {
   py::array_t<float> a({static_cast<py::ssize_t>(pts.size()), py::ssize_t{3}});
   auto m = a.mutable_unchecked<2>();
@@ -466,23 +489,12 @@ PYBIND11_MODULE(_graspga, m) {
           [](const PlannerCore& c, const py::list& data, const py::list& Ks, const py::list& rgbs,
              const py::list& pose_matrices, double depth_scale, const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
-            if (data.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 arrays");
-            if (pose_matrices.size() != data.size())
-              throw Error(ErrorKind::kBadInput, std::to_string(data.size()) + " views given as arrays with " +
-                                                    std::to_string(pose_matrices.size()) +
-                                                    " poses: give poses=[X_WC, ...], one 4 x 4 camera pose per view");
-            std::vector<LoadedInput> views;
-            std::vector<std::string> names;
-            for (std::size_t k = 0; k < data.size(); ++k) {  // with the GIL: reads numpy
-              views.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
-              names.push_back("view " + std::to_string(k));
-            }
-            const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);
+            ArrayViews v = views_from_arrays(data, Ks, rgbs, pose_matrices, depth_scale);  // with the GIL
             py::gil_scoped_release release;
-            const PerceptionOptions po = c.perception_for("", "", "", std::nullopt, views.size());
+            const PerceptionOptions po = c.perception_for("", "", "", std::nullopt, v.views.size());
             std::optional<OutputFolder> folder = c.output_folder(out, po.input);
             Perceived perceived =
-                perceive_loaded_views(std::move(views), X_WC, names, po.fusion, po.seg, po.selector());
+                perceive_loaded_views(std::move(v.views), v.X_WC, v.names, po.fusion, po.seg, po.selector());
             return c.plan(po, std::move(perceived), t0, folder);
           },
           py::arg("data"), py::arg("K"), py::arg("rgb"), py::arg("pose_matrices"), py::arg("depth_scale") = 1000.0,
@@ -544,23 +556,12 @@ PYBIND11_MODULE(_graspga, m) {
       "segment_view_arrays",
       [](const py::list& data, const py::list& Ks, const py::list& rgbs, const py::list& pose_matrices,
          const std::vector<std::string>& args, double depth_scale) {
-        if (data.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 arrays");
-        if (pose_matrices.size() != data.size())
-          throw Error(ErrorKind::kBadInput, std::to_string(data.size()) + " views given as arrays with " +
-                                                std::to_string(pose_matrices.size()) +
-                                                " poses: give poses=[X_WC, ...], one 4 x 4 camera pose per view");
-        std::vector<LoadedInput> views;
-        std::vector<std::string> names;
-        for (std::size_t k = 0; k < data.size(); ++k) {
-          views.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
-          names.push_back("view " + std::to_string(k));
-        }
-        const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);
+        ArrayViews v = views_from_arrays(data, Ks, rgbs, pose_matrices, depth_scale);  // with the GIL
         Perceived p;
         {
           py::gil_scoped_release release;
           const PerceptionOptions po = segment_options(args, "", std::nullopt);
-          p = perceive_loaded_views(std::move(views), X_WC, names, po.fusion, po.seg, po.selector());
+          p = perceive_loaded_views(std::move(v.views), v.X_WC, v.names, po.fusion, po.seg, po.selector());
         }
         return scene_dict(p);
       },
