@@ -32,8 +32,10 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Only the PCL components the code uses: fewer headers, less to link, fewer libraries for
 # the loader at every start (not io: PCD files are read and written by the project, the
-# compressed ones with liblzf).
-find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search filters sample_consensus segmentation features surface)
+# compressed ones with liblzf; not features and segmentation: the few classes used from
+# them are compiled in perception/src/pcl_instances.cpp, from PCL's headers).
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search filters sample_consensus surface)
+set(GRASPGA_PCL_LIBRARIES pcl_common pcl_kdtree pcl_search pcl_filters pcl_sample_consensus pcl_surface)
 find_package(liblzf REQUIRED CONFIG)
 # OpenCV for image matrices and drawing; its imgcodecs only for the experiments program
 # (bench/): the library reads and writes images through the codec libraries themselves.

@@ -7,6 +7,7 @@ add_library(graspga_perception
   src/camera.cpp
   src/preprocess.cpp
   src/segmentation.cpp
+  src/pcl_instances.cpp
   src/input.cpp
   src/perceive.cpp
   src/multiview.cpp
@@ -20,7 +21,7 @@ target_include_directories(graspga_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 # Public interface: Eigen and the project's own types only. PCL, OpenCV and yaml-cpp are
 # private: nothing that includes a perception header pays for their headers.
 target_link_libraries(graspga_perception PUBLIC graspga_core
-  PRIVATE ${PCL_LIBRARIES} liblzf::liblzf opencv_core opencv_imgproc PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE ${GRASPGA_PCL_LIBRARIES} liblzf::liblzf opencv_core opencv_imgproc PNG::PNG TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(graspga_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(graspga_perception PRIVATE ${PCL_DEFINITIONS})
 

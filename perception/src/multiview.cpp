@@ -8,7 +8,6 @@
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/common/transforms.h>
 #include <pcl/search/kdtree.h>
 
@@ -23,6 +22,7 @@
 #include "graspga/core/error.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/pcd_header.hpp"
+#include "pcl_bridge.hpp"
 
 namespace graspga {
 
@@ -329,18 +329,15 @@ bool support_plane(const PnCloud& pts, Eigen::Vector3f& n, float& d) {
   if (pts.size() < 100) return false;
   auto xyz = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   for (const auto& q : pts) xyz->push_back(pcl::PointXYZ(q.x, q.y, q.z));
-  pcl::SACSegmentation<pcl::PointXYZ> sac;
-  sac.setModelType(pcl::SACMODEL_PLANE);
-  sac.setMethodType(pcl::SAC_RANSAC);
-  sac.setDistanceThreshold(0.008);
-  sac.setMaxIterations(200);
-  sac.setInputCloud(xyz);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients c;
-  sac.segment(inliers, c);
-  if (c.values.size() != 4 || inliers.indices.size() < pts.size() / 5) return false;
-  n = Eigen::Vector3f(c.values[0], c.values[1], c.values[2]);
-  d = c.values[3];
+  detail::PlaneRansac ransac;
+  ransac.threshold_m = 0.008;
+  ransac.max_iterations = 200;
+  ransac.optimize = true;  // SACSegmentation's default, kept
+  pcl::Indices inliers;
+  Eigen::Vector4f c;
+  if (!detail::ransac_plane(xyz, ransac, inliers, c) || inliers.size() < pts.size() / 5) return false;
+  n = c.head<3>();
+  d = c[3];
   const float len = n.norm();
   if (!(len > 0)) return false;
   n /= len;

@@ -10,7 +10,6 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
-#include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/convex_hull.h>
 
 #include <algorithm>
@@ -38,27 +37,21 @@ struct PlaneCandidate {
 /// RANSAC for a plane: of any orientation, or with `up_hint_C` within max_angle of it.
 std::optional<PlaneCandidate> fit_plane(const PclCloud::Ptr& cloud, const PlaneParams& p, std::size_t min_inliers) {
   if (cloud->size() < 3) return std::nullopt;
-  pcl::SACSegmentation<pcl::PointXYZ> seg;  // deterministic: PCL seeds its RNG with a constant
+  detail::PlaneRansac ransac;  // deterministic: PCL seeds its RNG with a constant
   if (p.up_hint_C) {
-    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-    seg.setAxis(p.up_hint_C->normalized());
-    seg.setEpsAngle(p.max_angle_deg * M_PI / 180.0);
-  } else {
-    seg.setModelType(pcl::SACMODEL_PLANE);
+    ransac.axis = p.up_hint_C->normalized();
+    ransac.eps_angle_rad = p.max_angle_deg * M_PI / 180.0;
   }
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(p.distance_threshold_m);
-  seg.setMaxIterations(p.max_iterations);
-  seg.setOptimizeCoefficients(true);
-  seg.setInputCloud(cloud);
+  ransac.threshold_m = p.distance_threshold_m;
+  ransac.max_iterations = p.max_iterations;
+  ransac.optimize = true;
   PlaneCandidate c;
   c.inliers = std::make_shared<pcl::PointIndices>();
-  pcl::ModelCoefficients coeffs;
-  seg.segment(*c.inliers, coeffs);
-  if (c.inliers->indices.size() < std::max<std::size_t>(min_inliers, 3) || coeffs.values.size() != 4)
-    return std::nullopt;
-  Eigen::Vector3f n(coeffs.values[0], coeffs.values[1], coeffs.values[2]);
-  float d = coeffs.values[3];
+  Eigen::Vector4f coeffs;
+  if (!detail::ransac_plane(cloud, ransac, c.inliers->indices, coeffs)) return std::nullopt;
+  if (c.inliers->indices.size() < std::max<std::size_t>(min_inliers, 3)) return std::nullopt;
+  Eigen::Vector3f n = coeffs.head<3>();
+  float d = coeffs[3];
   const float norm = n.norm();
   if (!(norm > 0)) return std::nullopt;
   n /= norm;
