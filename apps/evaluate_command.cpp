@@ -90,6 +90,8 @@ int run_evaluate(EvaluateOptions& o) {
   b.multi_view.per_view_deg = o.arm_noise_deg;
   b.mesh = parse_mesh_method(o.mesh);
   o.params.search.threads = o.params.search.thread_count();
+  b.fusion.threads = o.params.search.threads;
+  b.setup_threads = o.params.search.threads;
   std::vector<BenchmarkConfig> configs;
   for (const auto& c : o.configs) configs.push_back(parse_benchmark_config(c, o.params));
   // Checked before any work: writable, and nothing there that graspga did not write.

@@ -14,6 +14,7 @@
 
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
+#include "graspga/core/parallel.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/plot.hpp"
 #include "graspga/perception/scene_view.hpp"
@@ -307,8 +308,9 @@ void save_convergence_plot(const std::string& path, const OptimizerResult& resul
     on.y.push_back(h.online);
     off.y.push_back(h.offline);
   }
-  save_line_plot(path, result.planner + ", " + hand + ": fitness (mm: Q less the objective's reward; +1000 while colliding)", "evaluations",
-                 "fitness", {best, on, off}, 120.0);
+  save_line_plot(path,
+                 result.planner + ", " + hand + ": fitness (mm: Q less the objective's reward; +1000 while colliding)",
+                 "evaluations", "fitness", {best, on, off}, 120.0);
 }
 
 /// scene.ply: the cloud (grey, or its colours), the object mesh (blue), the hand at the best
@@ -506,7 +508,7 @@ std::unique_ptr<PlanProducts> plan_perceived(const PerceptionOptions& po, const 
   const auto t2 = Clock::now();
   p->model = std::make_unique<ObjectModel>(build_target_model(p->perceived, p->perceived.target, po.recon));
   const auto t3 = Clock::now();
-  p->problem = std::make_unique<GraspProblem>(std::move(hand), *p->model, params.problem);
+  p->problem = std::make_unique<GraspProblem>(std::move(hand), *p->model, params.problem, params.search.threads);
   const auto t4 = Clock::now();
   p->reconstruction_ms = ms(t2, t3);
   p->problem_setup_ms = ms(t3, t4);
@@ -547,7 +549,8 @@ nlohmann::json write_plan_outputs(OutputFolder& out, const PlanProducts& product
   const LoadedInput& input = products.perceived.input;
   const bool overlay = input.cloud.organized() && input.intrinsics && !result.grasps.empty();
   const std::string picture_path = out_path(overlay ? "overlay.png" : "view.png"), page_path = out_path("view.html");
-  auto second = std::async(std::launch::async, [&] {
+  const bool two = resolve_threads(products.params.search.threads) > 1;  // --threads 1: one thread
+  auto second = std::async(two ? std::launch::async : std::launch::deferred, [&] {
     save_scene_ply(ply_path, run);
     if (overlay)
       save_overlay(picture_path, run);
@@ -577,6 +580,7 @@ int run_plan(PlanOptions& o) {
   }
   PerceptionOptions po = o.perception;
   po.finalize();
+  po.fusion.threads = o.params.search.threads;  // --threads bounds the fusion's workers too
   const std::string hand_path = find_hand(o.hand);
   HandModel hand = load_hand(hand_path);  // a bad hand fails before any work
   // The output folder too: writable, and nothing there that graspga did not write.

@@ -15,7 +15,7 @@ function(graspga_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
-graspga_test(test_core core/test_random.cpp core/test_atomic_file.cpp)
+graspga_test(test_core core/test_random.cpp core/test_atomic_file.cpp core/test_parallel.cpp)
 graspga_test(test_perception perception/test_io.cpp perception/test_camera.cpp perception/test_segmentation.cpp
              perception/test_any_camera.cpp perception/test_multiview.cpp perception/test_image_formats.cpp)
 # The format tests write their files with the codec libraries themselves.

@@ -278,6 +278,8 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
   sum.objects = bp.objects;
   ReconstructionParams recon;
   recon.mesh = bp.mesh;
+  ObjectGeometryParams setup;
+  setup.threads = bp.setup_threads;
   for (const auto& hand_name : bp.hands) {
     const HandModel hand = load_hand(find_hand(hand_name));
     for (const auto& obj : bp.objects) {
@@ -292,9 +294,9 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
           if (bp.oracle && scene.segmented) {
             truth_T = scene.truth;
             truth_T.transform(table_frame(scene.table_O).cast<float>());
-            planned_on = make_object_geometry(sample_surface(truth_T, 3000, 11), truth_T);
+            planned_on = make_object_geometry(sample_surface(truth_T, 3000, 11), truth_T, setup);
           } else if (scene.segmented) {
-            planned_on = make_object_geometry(scene.model);
+            planned_on = make_object_geometry(scene.model, setup);
           }
           // The truth the grasps are judged on: in T (table z = 0) when the plan was made there.
           const TriangleMesh& judged_mesh = bp.oracle ? truth_T : scene.truth;

@@ -16,10 +16,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <future>
 #include <sstream>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/parallel.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/pcd_header.hpp"
 #include "pcl_bridge.hpp"
@@ -380,17 +380,12 @@ struct SlideResult {
   double before = 0, after = 0;                         ///< share of points in conflict
 };
 
-/// out[i] = f(i) for i in [0, n), the second half on another thread (f(i) depends on i
-/// alone: the same values as one loop).
+/// out[i] = f(i) for i in [0, n) on up to `threads` workers (f(i) depends on i alone: the
+/// same values as one loop).
 template <class T, class F>
-std::vector<T> evaluate_all(std::size_t n, F&& f) {
+std::vector<T> evaluate_all(std::size_t n, int threads, F&& f) {
   std::vector<T> out(n);
-  auto part = [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) out[i] = f(i);
-  };
-  auto second = std::async(std::launch::async, part, n / 2, n);
-  part(0, n / 2);
-  second.get();
+  parallel_for(n, threads, [&](std::size_t i, std::size_t) { out[i] = f(i); });
   return out;
 }
 
@@ -445,8 +440,8 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
     for (int a = -nr; a <= nr; ++a)
       for (int i = -nt; i <= nt; ++i)
         for (int j = -nt; j <= nt; ++j) all.push_back({x0 + i * step_m, y0 + j * step_m, yaw0 + a * step_deg, 0});
-    const std::vector<int> cost =
-        evaluate_all<int>(all.size(), [&](std::size_t q) { return conflicts(pose(all[q].x, all[q].y, all[q].yaw)); });
+    const std::vector<int> cost = evaluate_all<int>(
+        all.size(), params.threads, [&](std::size_t q) { return conflicts(pose(all[q].x, all[q].y, all[q].yaw)); });
     for (std::size_t q = 0; q < all.size(); ++q) all[q].cost = cost[q];
     int best = all[0].cost;
     for (const auto& q : all) best = std::min(best, q.cost);
@@ -486,8 +481,9 @@ SlideResult slide_along_table(const std::vector<Eigen::Vector3f>& mine,
     for (int a = -2; a <= 2; ++a)
       for (int i = -6; i <= 6; ++i)
         for (int j = -6; j <= 6; ++j) around.push_back({fine.x + i * step, fine.y + j * step, fine.yaw + a * astep, 0});
-    const std::vector<double> h = evaluate_all<double>(
-        around.size(), [&](std::size_t q) { return hinge(pose(around[q].x, around[q].y, around[q].yaw)); });
+    const std::vector<double> h = evaluate_all<double>(around.size(), params.threads, [&](std::size_t q) {
+      return hinge(pose(around[q].x, around[q].y, around[q].yaw));
+    });
     for (std::size_t q = 0; q < around.size(); ++q)
       if (h[q] < best) {
         best = h[q];

@@ -110,6 +110,7 @@ class PlannerCore {
     if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
     if (depth_scale) po.input.depth_units_per_m = *depth_scale;
     po.finalize();
+    po.fusion.threads = o_.params.search.threads;  // the planner's threads bound the fusion's
     return po;
   }
 

@@ -1,10 +1,10 @@
 #include "graspga/planner/plan/params.hpp"
 
+#include "graspga/core/parallel.hpp"
 #include "graspga/planner/problem/evaluator.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 namespace graspga {
 
@@ -47,9 +47,7 @@ Termination SearchParams::termination() const {
   return t;
 }
 
-int SearchParams::thread_count() const {
-  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
+int SearchParams::thread_count() const { return resolve_threads(threads); }
 
 PlannerParams PlannerParams::paper() {
   PlannerParams p;

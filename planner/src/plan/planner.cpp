@@ -1,13 +1,12 @@
 #include "graspga/planner/plan/planner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 
+#include "graspga/core/parallel.hpp"
 #include "graspga/core/random.hpp"
 #include "graspga/planner/problem/collision_checker.hpp"
 
@@ -23,22 +22,6 @@ std::uint64_t run_seed(std::uint64_t seed, int k) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
-}
-
-/// Calls f(i, w) for i in [0, n) on up to `threads` workers w = 0, 1, ... (worker 0 is the
-/// calling thread), each taking the next index as it finishes one. What f(i, w) computes
-/// must not depend on w or on the order of the calls (w only picks scratch space).
-template <class F>
-void parallel_for(std::size_t n, int threads, F&& f) {
-  const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, threads)));
-  std::atomic<std::size_t> next{0};
-  auto work = [&](std::size_t w) {
-    for (std::size_t i = next++; i < n; i = next++) f(i, w);
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& th : pool) th.join();
 }
 
 /// The torque scale of the wrench spaces: the object's radius (at least 1 mm).
@@ -168,8 +151,7 @@ void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::s
     }
   };
   std::vector<EvalWorkspace> ws;
-  for (std::size_t w = 0; w < std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, st.threads))); ++w)
-    ws.push_back(ev.make_workspace());
+  for (std::size_t w = 0; w < worker_count(n, st.threads); ++w) ws.push_back(ev.make_workspace());
   parallel_for(n, st.threads, [&](std::size_t i, std::size_t w) { climb(i, ws[w]); });
 }
 

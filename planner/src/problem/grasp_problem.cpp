@@ -12,9 +12,10 @@ QualityParams quality_params(const ProblemParams& p) {
   return q;
 }
 
-ObjectGeometryParams geometry_params(const ProblemParams& p) {
+ObjectGeometryParams geometry_params(const ProblemParams& p, int threads) {
   ObjectGeometryParams g;
   g.surface = p.q_to == QTarget::kSurface;
+  g.threads = threads;
   return g;
 }
 
@@ -34,7 +35,7 @@ GraspProblem::GraspProblem(HandModel hand, ObjectGeometry object, const ProblemP
       evaluator_(hand_, object_, space_, quality_params(params)),
       fcl_(hand_, object_.mesh_O, object_.has_table) {}
 
-GraspProblem::GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params)
-    : GraspProblem(std::move(hand), make_object_geometry(model, geometry_params(params)), params) {}
+GraspProblem::GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params, int setup_threads)
+    : GraspProblem(std::move(hand), make_object_geometry(model, geometry_params(params, setup_threads)), params) {}
 
 }  // namespace graspga

@@ -1,9 +1,10 @@
 #include "graspga/planner/problem/object_fields.hpp"
 
 #include <algorithm>
-#include <future>
 #include <cmath>
 #include <limits>
+
+#include "graspga/core/parallel.hpp"
 
 namespace graspga {
 namespace {
@@ -54,40 +55,45 @@ void dt1d(const float* f, const std::int32_t* label, int n, float* d, std::int32
 }
 
 /// Separable 3D transform: f holds 0 at seeded cells (label = seed id), inf elsewhere.
-void edt3d(const GridSpec& g, std::vector<float>& f, std::vector<std::int32_t>& label) {
+void edt3d(const GridSpec& g, std::vector<float>& f, std::vector<std::int32_t>& label, int threads) {
   for (int axis = 0; axis < 3; ++axis) {
     const int n = g.dims[axis];
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    // The lines along `axis` are independent: those of planes ib in [b0, b1).
-    auto lines = [&](int b0, int b1) {
+    // The lines along `axis` are independent: those of each plane ib on any worker, with
+    // that worker's buffers (each line is computed alone: the same field for any split).
+    struct Buffers {
       std::vector<int> v;
-      std::vector<float> z, fin(static_cast<std::size_t>(n)), dout(static_cast<std::size_t>(n));
-      std::vector<std::int32_t> lin(static_cast<std::size_t>(n)), lout(static_cast<std::size_t>(n));
-      for (int ib = b0; ib < b1; ++ib)
-        for (int ia = 0; ia < g.dims[a]; ++ia) {
-          Eigen::Vector3i c;
-          c[a] = ia;
-          c[b] = ib;
-          for (int i = 0; i < n; ++i) {
-            c[axis] = i;
-            const std::size_t k = g.linear(c);
-            fin[static_cast<std::size_t>(i)] = f[k];
-            lin[static_cast<std::size_t>(i)] = label[k];
-          }
-          dt1d(fin.data(), lin.data(), n, dout.data(), lout.data(), v, z);
-          for (int i = 0; i < n; ++i) {
-            c[axis] = i;
-            const std::size_t k = g.linear(c);
-            f[k] = dout[static_cast<std::size_t>(i)];
-            label[k] = lout[static_cast<std::size_t>(i)];
-          }
-        }
+      std::vector<float> z, fin, dout;
+      std::vector<std::int32_t> lin, lout;
     };
-    // Half the lines on another thread (each line is computed alone: the same field).
-    const int mid = g.dims[b] / 2;
-    auto second = std::async(std::launch::async, lines, mid, g.dims[b]);
-    lines(0, mid);
-    second.get();
+    std::vector<Buffers> buffers(worker_count(static_cast<std::size_t>(g.dims[b]), threads));
+    for (Buffers& B : buffers) {
+      B.fin.resize(static_cast<std::size_t>(n));
+      B.dout.resize(static_cast<std::size_t>(n));
+      B.lin.resize(static_cast<std::size_t>(n));
+      B.lout.resize(static_cast<std::size_t>(n));
+    }
+    parallel_for(static_cast<std::size_t>(g.dims[b]), threads, [&](std::size_t plane, std::size_t w) {
+      Buffers& B = buffers[w];
+      Eigen::Vector3i c;
+      c[b] = static_cast<int>(plane);
+      for (int ia = 0; ia < g.dims[a]; ++ia) {
+        c[a] = ia;
+        for (int i = 0; i < n; ++i) {
+          c[axis] = i;
+          const std::size_t k = g.linear(c);
+          B.fin[static_cast<std::size_t>(i)] = f[k];
+          B.lin[static_cast<std::size_t>(i)] = label[k];
+        }
+        dt1d(B.fin.data(), B.lin.data(), n, B.dout.data(), B.lout.data(), B.v, B.z);
+        for (int i = 0; i < n; ++i) {
+          c[axis] = i;
+          const std::size_t k = g.linear(c);
+          f[k] = B.dout[static_cast<std::size_t>(i)];
+          label[k] = B.lout[static_cast<std::size_t>(i)];
+        }
+      }
+    });
   }
 }
 
@@ -116,7 +122,8 @@ Eigen::Vector3i GridSpec::cell_of(const Eigen::Vector3f& p) const {
   return c.cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(dims - Eigen::Vector3i::Ones());
 }
 
-ClosestPointGrid::ClosestPointGrid(const std::vector<Eigen::Vector3f>& points, float margin, float h, float band)
+ClosestPointGrid::ClosestPointGrid(const std::vector<Eigen::Vector3f>& points, float margin, float h, float band,
+                                   int threads)
     : points_(points), exact_band_m_(band) {
   if (points_.empty()) return;
   Eigen::Vector3f lo, hi;
@@ -148,7 +155,7 @@ ClosestPointGrid::ClosestPointGrid(const std::vector<Eigen::Vector3f>& points, f
       f[k] = 0;
     }
   }
-  edt3d(spec_, f, nearest_);
+  edt3d(spec_, f, nearest_, threads);
 }
 
 int ClosestPointGrid::nearest(const Eigen::Vector3f& p) const {
@@ -192,7 +199,7 @@ int ClosestPointGrid::nearest(const Eigen::Vector3f& p) const {
   return best;
 }
 
-SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, float h) {
+SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, float h, int threads) {
   if (mesh.empty()) return;
   Eigen::Vector3f lo, hi;
   bounds(mesh.vertices, lo, hi);
@@ -213,7 +220,7 @@ SignedDistanceGrid::SignedDistanceGrid(const TriangleMesh& mesh, float margin, f
       f[k] = 0;
     }
   }
-  edt3d(spec_, f, label);
+  edt3d(spec_, f, label, threads);
   sdf_.resize(spec_.size());
   for (int z = 0; z < spec_.dims.z(); ++z)
     for (int y = 0; y < spec_.dims.y(); ++y)
@@ -342,7 +349,7 @@ float SignedDistanceGrid::distance(const Eigen::Vector3f& p) const {
 
 namespace graspga {
 
-SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin, float h, float band)
+SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin, float h, float band, int threads)
     : exact_band_m_(band) {
   if (mesh.empty()) return;
   tri_.reserve(mesh.triangles.size());
@@ -376,7 +383,7 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
   std::vector<std::int32_t> label(spec_.size(), -1);
   for (std::size_t k = 0; k < spec_.size(); ++k)
     if (seed[k] >= 0) label[k] = static_cast<std::int32_t>(k);
-  edt3d(spec_, f, label);
+  edt3d(spec_, f, label, threads);
   cell_tri_.resize(spec_.size());
   for (std::size_t k = 0; k < spec_.size(); ++k) cell_tri_[k] = seed[static_cast<std::size_t>(label[k])];
 
@@ -416,8 +423,8 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
   // Band cells: every triangle within d(centre) + sqrt(3) h of the centre can be the nearest
   // to some point of the cell (|p - centre| <= sqrt(3) h / 2), and no other can.
   const float slack = std::sqrt(3.f) * h;
-  // The cells in two halves, the second on another thread: each half's candidates are its
-  // own, concatenated in cell order afterwards (the same field as one pass over the cells).
+  // The cells in contiguous parts, one per worker: each part's candidates are its own,
+  // concatenated in cell order afterwards (the same field as one pass over the cells).
   auto near_surface = [&](std::size_t k) { return std::sqrt(f[k]) * h <= band + 2 * h; };
   struct Part {
     std::vector<std::int32_t> count, cand;
@@ -469,23 +476,29 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
       }
     }
   };
-  // Split where half the cells near the surface (those the loop does not skip) lie before.
+  // One part per worker, split where equal shares of the cells near the surface (those the
+  // loop does not skip) lie before.
   const std::size_t cells = spec_.size();
-  std::size_t near = 0, half = 0;
+  std::size_t near = 0;
   for (std::size_t k = 0; k < cells; ++k) near += near_surface(k);
-  for (std::size_t seen = 0; half < cells && 2 * seen < near; ++half) seen += near_surface(half);
-  Part first, second;
-  auto other = std::async(std::launch::async, [&] { band_cells(half, cells, second); });
-  band_cells(0, half, first);
-  other.get();
+  const std::size_t parts = worker_count(std::max<std::size_t>(near, 1), threads);
+  std::vector<std::size_t> split(parts + 1, cells);
+  split[0] = 0;
+  for (std::size_t k = 0, seen = 0, p = 1; k < cells && p < parts; ++k) {
+    seen += near_surface(k);
+    if (seen * parts >= p * near) split[p++] = k + 1;
+  }
+  std::vector<Part> part(parts);
+  parallel_for(parts, threads, [&](std::size_t i, std::size_t) { band_cells(split[i], split[i + 1], part[i]); });
   cand_start_.assign(cells + 1, 0);
-  for (std::size_t k = 0; k < cells; ++k)
-    cand_start_[k + 1] = cand_start_[k] + (k < half ? first.count[k] : second.count[k - half]);
-  cand_.reserve(first.cand.size() + second.cand.size());
+  for (std::size_t i = 0; i < parts; ++i)
+    for (std::size_t k = split[i]; k < split[i + 1]; ++k)
+      cand_start_[k + 1] = cand_start_[k] + part[i].count[k - split[i]];
+  cand_.reserve(static_cast<std::size_t>(cand_start_.back()));
   cand_d_.reserve(cand_.capacity());
-  for (const Part* part : {&first, &second}) {
-    cand_.insert(cand_.end(), part->cand.begin(), part->cand.end());
-    cand_d_.insert(cand_d_.end(), part->cand_d.begin(), part->cand_d.end());
+  for (const Part& p : part) {
+    cand_.insert(cand_.end(), p.cand.begin(), p.cand.end());
+    cand_d_.insert(cand_d_.end(), p.cand_d.begin(), p.cand_d.end());
   }
 }
 

@@ -4,6 +4,8 @@
 #include <future>
 #include <thread>
 
+#include "graspga/core/parallel.hpp"
+
 namespace graspga {
 
 ObjectGeometry make_object_geometry(const std::vector<Eigen::Vector3f>& points_O, const TriangleMesh& mesh_O,
@@ -11,15 +13,18 @@ ObjectGeometry make_object_geometry(const std::vector<Eigen::Vector3f>& points_O
   ObjectGeometry g;
   g.points_O = points_O;
   g.mesh_O = mesh_O;
-  // The surface field (the longest to build) on a second thread while the grids are built
-  // here: they are independent, and each is the same whichever thread builds it.
+  // The surface field (the longest to build) on a second thread, when there are several,
+  // while the grids are built here: they are independent, and each is the same whichever
+  // thread builds it.
+  const int threads = resolve_threads(p.threads);
   std::future<SurfaceClosestPoint> surface;
   if (p.surface && !mesh_O.empty())
-    surface = std::async(std::thread::hardware_concurrency() > 1 ? std::launch::async : std::launch::deferred, [&] {
-      return SurfaceClosestPoint(mesh_O, p.closest_point_margin_m, p.surface_cell_m, p.surface_exact_band_m);
+    surface = std::async(threads > 1 ? std::launch::async : std::launch::deferred, [&] {
+      return SurfaceClosestPoint(mesh_O, p.closest_point_margin_m, p.surface_cell_m, p.surface_exact_band_m, threads);
     });
-  g.closest = ClosestPointGrid(points_O, p.closest_point_margin_m, p.closest_point_cell_m);
-  g.sdf = SignedDistanceGrid(mesh_O, p.sdf_margin_m, p.sdf_cell_m);
+  g.closest = ClosestPointGrid(points_O, p.closest_point_margin_m, p.closest_point_cell_m, p.closest_point_exact_band_m,
+                               threads);
+  g.sdf = SignedDistanceGrid(mesh_O, p.sdf_margin_m, p.sdf_cell_m, threads);
   if (surface.valid()) g.surface = surface.get();
   // Exact distances at the grid's nodes near the surface (the samples' are up to about h/2 off).
   g.sdf.refine(g.surface, p.surface_exact_band_m - p.surface_cell_m);

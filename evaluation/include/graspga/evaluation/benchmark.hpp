@@ -44,6 +44,7 @@ struct BenchmarkParams {
   bool oracle = false;          ///< plan on the true mesh instead of the perceived model
   bool all_candidates = false;  ///< judge every ranked candidate on the truth, not only the top one
   std::string pictures_dir;     ///< non-empty: a picture per scene and configuration there
+  int setup_threads = 0;        ///< workers that build each scene's grids (0: all cores)
 };
 
 /// One scene planned with one configuration and judged on the truth (results.csv).

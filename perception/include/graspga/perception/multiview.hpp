@@ -62,6 +62,7 @@ struct FusionParams {
   /// slides up to this far and turns up to this much about the table normal are searched.
   double slide_range_m = 0.025, slide_range_deg = 2.0;
   std::size_t silhouette_points = 1500;  ///< object points of each view in that search
+  int threads = 0;  ///< workers for that search (0: all cores); the fusion does not depend on it
 };
 
 /// What the fusion did with one view.

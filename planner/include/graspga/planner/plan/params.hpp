@@ -107,7 +107,7 @@ struct SearchParams {
   /// lists are pooled. More runs: more distinct grasp families among the candidates.
   int restarts = 4;
   std::uint64_t seed = 1;
-  int threads = 0;  ///< evaluation threads; 0: all cores
+  int threads = 0;  ///< threads of every stage (fusion, grids, search, execution); 0: all cores
 
   /// The budget as the optimisers take it (the default where none is set).
   Termination termination() const;
@@ -230,7 +230,7 @@ void visit(V& v, SearchParams& p) {
   v.value("restarts", p.restarts, "independent optimiser runs sharing the budget, their candidates pooled", 1, 64);
   v.value("seed", p.seed, "random seed: the same seed gives the same result for any --threads", std::uint64_t{0},
           ~std::uint64_t{0});
-  v.value("threads", p.threads, "evaluation threads (0 = all cores)", 0, 1024);
+  v.value("threads", p.threads, "threads of every stage: the fusion, the grids, the search, the execution (0 = all cores)", 0, 1024);
   v.value("population", p.ga.population, "GA population n, even (the population holds n + 2)", 2, 1000000);
   v.value("pc", p.ga.p_crossover, "GA crossover probability", 0.0, 1.0);
   v.value("pm", p.ga.p_mutation, "GA mutation probability per gene", 0.0, 1.0);

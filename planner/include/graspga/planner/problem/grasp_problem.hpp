@@ -20,8 +20,9 @@ class GraspProblem {
  public:
   /// @param object the object in its frame O (table plane z = 0).
   GraspProblem(HandModel hand, ObjectGeometry object, const ProblemParams& params);
-  /// The object model as perceived (ObjectModel, camera frame C with X_CO) made into O.
-  GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params);
+  /// The object model as perceived (ObjectModel, camera frame C with X_CO) made into O; its
+  /// grids built on `setup_threads` workers (0: all cores; the problem does not depend on it).
+  GraspProblem(HandModel hand, const ObjectModel& model, const ProblemParams& params, int setup_threads = 0);
   GraspProblem(const GraspProblem&) = delete;
   GraspProblem& operator=(const GraspProblem&) = delete;
 

@@ -38,8 +38,9 @@ struct GridSpec {
 class ClosestPointGrid {
  public:
   ClosestPointGrid() = default;
+  /// `threads`: workers for the distance transform (0: all cores); the grid does not depend on it.
   ClosestPointGrid(const std::vector<Eigen::Vector3f>& points_O, float margin_m, float cell_m,
-                   float exact_band_m = 0.012f);
+                   float exact_band_m = 0.012f, int threads = 0);
   /// Index into the points of the (approximately) nearest point to p. Does not allocate.
   int nearest(const Eigen::Vector3f& p) const;
   const GridSpec& spec() const { return spec_; }
@@ -68,7 +69,9 @@ class ClosestPointGrid {
 class SurfaceClosestPoint {
  public:
   SurfaceClosestPoint() = default;
-  SurfaceClosestPoint(const TriangleMesh& mesh, float margin_m, float cell_m, float exact_band_m = 0.02f);
+  /// `threads`: workers for the set-up (0: all cores); the field does not depend on it.
+  SurfaceClosestPoint(const TriangleMesh& mesh, float margin_m, float cell_m, float exact_band_m = 0.02f,
+                      int threads = 0);
   bool empty() const { return tri_.empty(); }
   /// A point on the surface nearest to p (exact near the surface, see above). Does not allocate.
   Eigen::Vector3f nearest(const Eigen::Vector3f& p) const;
@@ -98,7 +101,8 @@ class SurfaceClosestPoint {
 class SignedDistanceGrid {
  public:
   SignedDistanceGrid() = default;
-  SignedDistanceGrid(const TriangleMesh& mesh_O, float margin_m, float cell_m);
+  /// `threads`: workers for the distance transform (0: all cores); the grid does not depend on it.
+  SignedDistanceGrid(const TriangleMesh& mesh_O, float margin_m, float cell_m, int threads = 0);
   /// Signed distance in metres (outside the grid: the distance to the grid box plus the
   /// boundary value, an over-estimate that is always positive there).
   float distance(const Eigen::Vector3f& p) const;

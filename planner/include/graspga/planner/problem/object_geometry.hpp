@@ -19,6 +19,7 @@ namespace graspga {
 struct ObjectGeometryParams {
   float closest_point_cell_m = 0.003f;
   float closest_point_margin_m = 0.12f;
+  float closest_point_exact_band_m = 0.012f;
   float sdf_cell_m = 0.003f;
   float sdf_margin_m = 0.03f;
   /// Q to the mesh's surface (SurfaceClosestPoint, built when there is a mesh): cells and
@@ -26,6 +27,8 @@ struct ObjectGeometryParams {
   bool surface = true;
   float surface_cell_m = 0.003f;
   float surface_exact_band_m = 0.015f;
+  /// Workers that build the grids (0: all cores). The grids do not depend on it.
+  int threads = 0;
 };
 
 /// The object in its frame O (table plane z = 0), with the grids built from it. Inferred
