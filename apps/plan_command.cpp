@@ -234,7 +234,8 @@ json grasps_json(const PlanRun& run) {
                   {"status", to_string(r.search.status)},
                   {"evaluations", r.search.evaluations},
                   {"generations", r.search.generations},
-                  {"escalated", r.escalated}};
+                  {"escalated", r.escalated},
+                  {"escalation_steps", r.escalation_steps}};
   const ObjectGeometry& object = run.problem.object();
   j["object"] = {{"id", run.perceived.target},
                  {world ? "X_WO" : "X_CO", pose_json(world ? X_WF * X_CO : X_CO)},
@@ -472,8 +473,10 @@ void print_summary(const PlanRun& run, const std::vector<std::string>& warnings,
   }
   if (r.escalated)
     std::cout << "escalation: the best grasp was weak on the model (no force closure, or epsilon below "
-              << p.escalation.below << "), so the best " << p.escalation.candidates << " climbed " << p.escalation.steps
-              << " steps more\n";
+              << p.escalation.below << "), so the best " << p.escalation.candidates << " climbed " << r.escalation_steps
+              << " steps more"
+              << (r.escalation_steps < p.escalation.steps ? " (then the best held with that epsilon: stopped)" : "")
+              << "\n";
   for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
   std::cout << r.grasps.size() << " pregrasp(s) written to " << grasps_path << " in " << static_cast<int>(total_ms)
             << " ms\n";

@@ -618,5 +618,47 @@ TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
   EXPECT_EQ(same.grasps[0].pregrasp.genes, refined.grasps[0].pregrasp.genes);
 }
 
+TEST(Refinement, EscalationStopsOnceItsAimIsReachedAndRoundsChangeNothingElse) {
+  const GripperAndBox scene;
+  const GraspProblem problem = scene.problem();
+  PlannerParams req = small_unrefined_plan();
+  req.problem = problem.params();
+  req.refinement.candidates = 2;
+  req.refinement.steps = 5;
+  const PlanResult refined = plan(problem, req);
+  ASSERT_FALSE(refined.grasps.empty());
+  ASSERT_TRUE(refined.grasps[0].holds());
+  const double eps = refined.grasps[0].quality.epsilon;
+  req.escalation.candidates = 6;
+  req.escalation.steps = 40;
+  // An aim out of reach: in rounds of 5 steps or in one pass, the same climbs.
+  req.escalation.below = eps + 1.0;
+  req.escalation.check_every = 5;
+  const PlanResult rounds = plan(problem, req);
+  req.escalation.check_every = 0;
+  const PlanResult one_pass = plan(problem, req);
+  EXPECT_EQ(rounds.escalation_steps, 40);
+  EXPECT_EQ(one_pass.escalation_steps, 40);
+  ASSERT_EQ(rounds.grasps.size(), one_pass.grasps.size());
+  for (std::size_t i = 0; i < rounds.grasps.size(); ++i)
+    EXPECT_EQ(rounds.grasps[i].pregrasp.genes, one_pass.grasps[i].pregrasp.genes) << i;
+  // An aim just above the best: the climbs stop after the round that reached it, with a top
+  // grasp that holds at least that well, and the same stop on two threads.
+  req.escalation.below = eps * 1.001;
+  req.escalation.check_every = 5;
+  const PlanResult stopped = plan(problem, req);
+  req.search.threads = 2;
+  const PlanResult stopped2 = plan(problem, req);
+  ASSERT_TRUE(stopped.escalated);
+  EXPECT_LT(stopped.escalation_steps, 40);
+  EXPECT_EQ(stopped.escalation_steps % 5, 0);
+  EXPECT_TRUE(stopped.grasps[0].holds());
+  EXPECT_GE(stopped.grasps[0].quality.epsilon, req.escalation.below);
+  EXPECT_EQ(stopped2.escalation_steps, stopped.escalation_steps);
+  ASSERT_EQ(stopped.grasps.size(), stopped2.grasps.size());
+  for (std::size_t i = 0; i < stopped.grasps.size(); ++i)
+    EXPECT_EQ(stopped.grasps[i].pregrasp.genes, stopped2.grasps[i].pregrasp.genes) << i;
+}
+
 }  // namespace
 }  // namespace graspga

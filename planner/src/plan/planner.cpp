@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
@@ -106,18 +107,28 @@ struct Stages {
 /// The refinement (and the escalation): each of the first `count` grasps climbs `steps`
 /// steps with its own random stream (stream_base + its rank), so the result does not depend
 /// on the thread count.
-void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::size_t count, int steps,
-                     int stream_base) {
+/// `stop_after(grasps)`, when given, is asked after every `round` steps of all the climbs:
+/// true ends them there (each climb's random stream goes on from round to round, so without
+/// a stop the result is that of one pass). Returns the steps each climb took.
+int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::size_t count, int steps, int stream_base,
+                    int round = 0, const std::function<bool(const std::vector<PlannedGrasp>&)>& stop_after = {}) {
   const Evaluator& ev = st.ev;
   const WrenchQualityParams wrench = st.params.wrench();
   const GeneBounds& b = st.objective.bounds();
   const std::size_t n = std::min(grasps.size(), count);
-  auto climb = [&](std::size_t i, EvalWorkspace& ws) {
-    Rng rng(run_seed(st.params.search.seed, stream_base + static_cast<int>(i)));
+  struct Climber {
+    Rng rng;
     PolarNormal normal;  // portable (core/random.hpp)
+  };
+  std::vector<Climber> climbers;
+  for (std::size_t i = 0; i < n; ++i)
+    climbers.push_back({Rng(run_seed(st.params.search.seed, stream_base + static_cast<int>(i))), PolarNormal{}});
+  auto climb = [&](std::size_t i, EvalWorkspace& ws, int steps_now) {
+    Rng& rng = climbers[i].rng;
+    PolarNormal& normal = climbers[i].normal;
     PlannedGrasp& best = grasps[i];
     auto best_key = closeness(best);
-    for (int step = 0; step < steps; ++step) {
+    for (int step = 0; step < steps_now; ++step) {
       std::vector<double> genes = best.pregrasp.genes;
       for (std::size_t k = 0; k < genes.size(); ++k)
         genes[k] += st.params.refinement.sigma * (b.upper[k] - b.lower[k]) * normal(rng);
@@ -152,7 +163,15 @@ void refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::s
   };
   std::vector<EvalWorkspace> ws;
   for (std::size_t w = 0; w < worker_count(n, st.threads); ++w) ws.push_back(ev.make_workspace());
-  parallel_for(n, st.threads, [&](std::size_t i, std::size_t w) { climb(i, ws[w]); });
+  const int per_round = stop_after && round > 0 ? round : steps;
+  int done = 0;
+  while (done < steps) {
+    const int now = std::min(per_round, steps - done);
+    parallel_for(n, st.threads, [&](std::size_t i, std::size_t w) { climb(i, ws[w], now); });
+    done += now;
+    if (stop_after && done < steps && stop_after(grasps)) break;
+  }
+  return done;
 }
 
 /// The search: `restarts` runs of the optimiser sharing the budget; the candidates of all
@@ -272,7 +291,14 @@ PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const 
     if (es.below > 0 && es.candidates > 0 && es.steps > 0 && !out.grasps.empty() &&
         (!out.grasps.front().holds() || out.grasps.front().quality.epsilon < es.below)) {
       out.escalated = true;
-      refine_executed(st, out.grasps, es.candidates, es.steps, 2000);
+      // Until the best holds with an epsilon of `below` (what triggered the escalation is gone).
+      auto aim_reached = [&](const std::vector<PlannedGrasp>& gs) {
+        const auto best = std::max_element(gs.begin(), gs.end(),
+                                           [&](const PlannedGrasp& a, const PlannedGrasp& b) { return by_key(b, a); });
+        return best != gs.end() && best->holds() && best->quality.epsilon >= es.below;
+      };
+      out.escalation_steps =
+          refine_executed(st, out.grasps, es.candidates, es.steps, 2000, es.check_every, aim_reached);
       std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     }
   }

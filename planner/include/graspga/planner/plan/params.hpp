@@ -161,6 +161,11 @@ struct EscalationParams {
   double below = 0.05;
   std::size_t candidates = 40;
   int steps = 80;
+  /// The climbs go in rounds of this many steps and stop after the round in which the best
+  /// grasp came to hold with an epsilon of at least `below` (the escalation's aim reached);
+  /// each climb's random stream goes on across rounds, so the result does not depend on it
+  /// except through that stop. 0: all `steps`, whatever the best.
+  int check_every = 10;
 };
 
 /// Everything `plan` takes, by stage. PlannerParams{} is the default planner;
@@ -283,6 +288,10 @@ void visit(V& v, EscalationParams& p) {
           0.0, 10.0);
   v.value("escalate", p.candidates, "escalation: the best N grasps climb further", std::size_t{0}, std::size_t{1000});
   v.value("escalate-steps", p.steps, "escalation: steps of each climb", 0, 10000);
+  v.value("escalate-check", p.check_every,
+          "escalation: every N steps, stop once the best grasp holds with epsilon at least "
+          "--escalate-below; 0: always all --escalate-steps",
+          0, 10000);
 }
 
 template <class V>

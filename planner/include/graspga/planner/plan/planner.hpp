@@ -48,6 +48,7 @@ struct PlanResult {
   PregraspSelection selection;       ///< counts of the verification
   std::vector<PlannedGrasp> grasps;  ///< ranked, at most SelectionParams::top
   bool escalated = false;            ///< EscalationParams::below triggered the escalation
+  int escalation_steps = 0;          ///< steps each escalated climb took (fewer than asked: its aim reached)
   int threads = 1;                   ///< the threads used
   /// kNoPregrasp: the likely reasons, each with what may help.
   std::vector<std::string> diagnosis;
