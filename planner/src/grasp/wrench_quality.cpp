@@ -153,8 +153,10 @@ WrenchQuality wrench_quality(const std::vector<GraspContact>& contacts, const Ei
   // planes to rounding (degenerate facets, e.g. a whole friction cone's edges on one plane,
   // come out triangulated instead of merged, so the nearest plane is the same). Where it
   // meets a precision problem it fails rather than answer wrong; then qhull's default
-  // merging, triangulated (Qt), as before.
-  if (hull_quality(w, "Q0", volume, q) != 0) hull_quality(w, "Qt", volume, q);
+  // merging, triangulated (Qt), as before. Singular input (wrenches in a subspace: no force
+  // closure, e.g. two contacts) fails with either: not retried.
+  const int rc = hull_quality(w, "Q0", volume, q);
+  if (rc != 0 && rc != qh_ERRsingular) hull_quality(w, "Qt", volume, q);
   return q;
 }
 
