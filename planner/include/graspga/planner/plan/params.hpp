@@ -161,11 +161,13 @@ struct EscalationParams {
   double below = 0.05;
   std::size_t candidates = 40;
   int steps = 80;
-  /// The climbs go in rounds of this many steps and stop after the round in which the best
-  /// grasp came to hold with an epsilon of at least `below` (the escalation's aim reached);
-  /// each climb's random stream goes on across rounds, so the result does not depend on it
-  /// except through that stop. 0: all `steps`, whatever the best.
-  int check_every = 10;
+  /// > 0: the climbs go in rounds of this many steps and stop after the round in which the
+  /// best grasp came to hold with an epsilon of at least `below` (the escalation's aim
+  /// reached); each climb's random stream goes on across rounds, so the result does not
+  /// depend on it except through that stop. 0 (the default): all `steps`, whatever the
+  /// best. Off by default: 10 halves the slowest plans but holds in fewer fused scenes
+  /// (docs/holding-results.md, "Stopping the escalation early").
+  int check_every = 0;
 };
 
 /// Everything `plan` takes, by stage. PlannerParams{} is the default planner;
@@ -290,7 +292,7 @@ void visit(V& v, EscalationParams& p) {
   v.value("escalate-steps", p.steps, "escalation: steps of each climb", 0, 10000);
   v.value("escalate-check", p.check_every,
           "escalation: every N steps, stop once the best grasp holds with epsilon at least "
-          "--escalate-below; 0: always all --escalate-steps",
+          "--escalate-below (faster on weak cases, less robust); 0: always all --escalate-steps",
           0, 10000);
 }
 
