@@ -436,6 +436,35 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
     hull_area += 0.5 * (double(a.dot(e1)) * b.dot(e2) - double(b.dot(e1)) * a.dot(e2));
   }
   hull_area = std::abs(hull_area);
+  // The plane's scatter by cells of the plane: each cell's sum of squared distances and count.
+  const float bump_cell = std::max(0.01f, static_cast<float>(cp.bump_cell_m));
+  std::unordered_map<std::uint64_t, std::pair<double, int>> scatter;
+  auto scatter_key = [](int i, int j) {
+    return (std::uint64_t{static_cast<std::uint32_t>(i)} << 32) | static_cast<std::uint32_t>(j);
+  };
+  auto cell_of = [&](float x) { return static_cast<int>(std::floor(x / bump_cell)); };
+  if (cp.bump_sigmas > 0)
+    for (const auto& q : *table) {
+      const Eigen::Vector3f p(q.x, q.y, q.z);
+      const double d = pc.plane.signed_distance(p);
+      auto& c = scatter[scatter_key(cell_of(p.dot(e1)), cell_of(p.dot(e2)))];
+      c.first += d * d;
+      ++c.second;
+    }
+  // The scatter around a footprint [lo, hi] in (e1, e2): its cells and one more around; 0
+  // where too few of the plane's points lie there to tell.
+  auto scatter_around = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+    double sum = 0;
+    int count = 0;
+    for (int i = cell_of(lo.x()) - 1; i <= cell_of(hi.x()) + 1; ++i)
+      for (int j = cell_of(lo.y()) - 1; j <= cell_of(hi.y()) + 1; ++j) {
+        const auto it = scatter.find(scatter_key(i, j));
+        if (it == scatter.end()) continue;
+        sum += it->second.first;
+        count += it->second.second;
+      }
+    return count >= 30 ? std::sqrt(sum / count) : 0.0;
+  };
   if (hull_area < params.plane.min_support_area_m2) {  // a cap or a face, not a support
     out.clusters_total = 0;
     return out;
@@ -482,6 +511,8 @@ ClusterOutcome find_objects(const PclCloud::Ptr& cloud, const PlaneCandidate& pc
     obj.height_m = phi.z();
     obj.fragment = extent < cp.fragment_m || phi.z() < cp.fragment_height_m ||
                    static_cast<int>(obj.points_C.size()) < 2 * cp.min_points;
+    if (!obj.fragment && cp.bump_sigmas > 0 && phi.z() < 0.1f)  // (tall objects are never bumps)
+      obj.fragment = phi.z() < cp.bump_sigmas * scatter_around(plo, phi);
     int at_border = 0;
     bool at_crop = false, at_range = false;
     for (const auto& p : obj.points_C) {

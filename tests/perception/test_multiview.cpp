@@ -8,6 +8,7 @@
 #include "graspga/evaluation/scenegen.hpp"
 #include "graspga/perception/multiview.hpp"
 #include "graspga/perception/perceive.hpp"
+#include "graspga/perception/segmentation.hpp"
 #include "test_support.hpp"
 
 namespace graspga {
@@ -142,6 +143,39 @@ TEST(Fusion, OppositeViewsWithACalibrationErrorAreRegisteredAtTheObject) {
     const FusedInput g = fuse_views(views, poses.X_WC_given, {"v0", "v1"}, as_given);
     EXPECT_NEAR(error_at_object(g.views[1].X_FC, X_FC_true, object_F), given, 1e-6);
   }
+}
+
+// Found in `graspga evaluate --objects mustard --views-per-scene 2 --seed 2` (pose 0, view
+// 1): fused, the two views' far floor (1.8 m away, 0.75 m below the table) is the largest
+// plane, and its noise ridges (14-20 mm high, 4 mm of scatter) were taken for objects seen
+// whole on it; the table was never tried. They are bumps of that surface now.
+TEST(Fusion, AFarFloorsNoiseIsNotTakenForObjects) {
+  const std::string ycb = test::shared_data() + "/ycb";
+  if (!fs::exists(ycb + "/mustard_bottle")) GTEST_SKIP() << "no YCB meshes in " << ycb;
+  const TriangleMesh mesh = scenegen::benchmark_object_mesh("mustard", ycb);
+  scenegen::ViewParams vp = scenegen::sample_view(2, 2);
+  vp.object_yaw_deg = 10.0;
+  const std::uint64_t seed = scenegen::scene_seed(2, 1);
+  const auto spec = scenegen::make_tabletop_scene({{"mustard", mesh}}, vp, seed);
+  scenegen::MultiViewParams mv;
+  mv.elevation_deg = vp.elevation_deg;
+  const auto poses = scenegen::multi_view_poses(spec, mv, seed);
+  std::vector<LoadedInput> views;
+  for (int k = 0; k < 2; ++k) {
+    scenegen::SceneSpec v = spec;
+    v.X_WC = poses.X_WC_true[static_cast<std::size_t>(k)];
+    v.seed = scenegen::scene_seed(seed, k);
+    views.push_back(make_depth_input(scenegen::render(v).depth, v.K));
+  }
+  const FusedInput f = fuse_views(std::move(views), poses.X_WC_given, {"v0", "v1"}, FusionParams{});
+  const Scene s = segment_scene(f.input.cloud, {});
+  const ObjectSegment& target = s.objects.at(static_cast<std::size_t>(choose_target(s, f.input.cloud, {})));
+  const Eigen::Vector3f centre_F =
+      poses.X_WC_true[0].inverse() * (spec.objects[0].X_WO * Eigen::Vector3f(0, 0, 0.095f));
+  EXPECT_LT((target.centroid_C - centre_F).norm(), 0.03f) << "target at " << target.centroid_C.transpose();
+  EXPECT_GT(target.height_m, 0.15f);
+  // The table's plane, not the floor's: the camera is about 0.7 m from it.
+  EXPECT_LT(s.plane.d, 0.9f) << s.plane_report;
 }
 
 TEST(Fusion, ViewsThatDoNotOverlapAreRefused) {

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/random.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "test_support.hpp"
@@ -120,6 +121,60 @@ TEST(Segmentation, FailuresHaveDistinctCodes) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kNoObject) << e.what();
   }
+}
+
+/// A table 0.8 m below the sensor, its depth noise `sigma_m`, with a 10 x 10 cm box `h_m`
+/// tall on it (top and sides sampled every 5 mm).
+Cloud noisy_table_with_box(float sigma_m, float h_m, std::uint64_t seed) {
+  Rng rng(seed);
+  PolarNormal normal;
+  Cloud c;
+  auto add = [&](float x, float y, float z) {
+    c.points.emplace_back(x, y, z + sigma_m * static_cast<float>(normal(rng)));
+  };
+  for (float x = -0.4f; x <= 0.4f; x += 0.005f)
+    for (float y = -0.4f; y <= 0.4f; y += 0.005f)
+      if (std::abs(x - 0.1f) > 0.05f || std::abs(y) > 0.05f) add(x, y, 0.8f);
+  for (float x = 0.05f; x <= 0.15f; x += 0.005f)
+    for (float y = -0.05f; y <= 0.05f; y += 0.005f) add(x, y, 0.8f - h_m);
+  for (float t = 0; t <= 0.1f; t += 0.005f)
+    for (float z = 0.005f; z < h_m; z += 0.005f) {
+      add(0.05f + t, -0.05f, 0.8f - z);
+      add(0.05f + t, 0.05f, 0.8f - z);
+      add(0.05f, -0.05f + t, 0.8f - z);
+      add(0.15f, -0.05f + t, 0.8f - z);
+    }
+  c.width = static_cast<int>(c.size());
+  c.height = 1;
+  return c;
+}
+
+TEST(Segmentation, ABumpWithinTheSurfacesOwnScatterIsAFragment) {
+  SegmentationParams p;
+  p.plane.up_hint_C = Eigen::Vector3f(0, 0, -1);
+  auto box = [&](const Scene& s) -> const ObjectSegment* {
+    for (const auto& o : s.objects)
+      if ((o.centroid_C - Eigen::Vector3f(0.1f, 0, 0.79f)).norm() < 0.04f) return &o;
+    return nullptr;
+  };
+  // 20 mm over a table with 2 mm of noise: an object; counted against 30 times that
+  // scatter instead of 6, a bump of the surface (a fragment, never the default target).
+  const Cloud cloud = noisy_table_with_box(0.002f, 0.02f, 3);
+  const Scene s = segment_scene(cloud, p);
+  ASSERT_NE(box(s), nullptr);
+  EXPECT_FALSE(box(s)->fragment) << box(s)->height_m;
+  p.cluster.bump_sigmas = 30;
+  const Scene strict = segment_scene(cloud, p);
+  ASSERT_NE(box(strict), nullptr);
+  EXPECT_TRUE(box(strict)->fragment) << box(strict)->height_m;
+  // Off: the fixed fragment height alone.
+  p.cluster.bump_sigmas = 0;
+  EXPECT_FALSE(box(segment_scene(cloud, p))->fragment);
+  // The same box on a quiet table (0.2 mm) stays an object even at 30 times its scatter.
+  p.cluster.bump_sigmas = 30;
+  const Scene quiet = segment_scene(noisy_table_with_box(0.0002f, 0.02f, 4), p);
+  ASSERT_NE(box(quiet), nullptr);
+  EXPECT_FALSE(box(quiet)->fragment);
 }
 
 // Real recording (stereo, PCL tutorials): one mug on a table.

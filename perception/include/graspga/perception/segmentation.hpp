@@ -56,6 +56,12 @@ struct ClusterParams {
   /// than 2 x `min_points` points, is a fragment: kept, never the default target.
   double fragment_m = 0.03;
   double fragment_height_m = 0.015;
+  /// A cluster standing less than this many times the plane's own scatter around it (the
+  /// RMS distance of the plane's points within `bump_cell_m` cells of its footprint) is a
+  /// bump of that surface, a fragment too: a sensor's noise grows with range (about as its
+  /// square for structured light and stereo), and a far floor's ridges stand 15-20 mm high.
+  double bump_sigmas = 6.0;
+  double bump_cell_m = 0.1;
   /// One object standing on another is split at the top of the lower one (a step in the
   /// silhouette's width above a flat ledge: docs/perception.md).
   bool split_stacks = true;
