@@ -581,14 +581,26 @@ TEST(Refinement, NeverMakesTheTopGraspWorseAndDoesNotDependOnTheThreads) {
   }
 }
 
+/// The small gripper plan refined (2 grasps x 5 steps), not escalated: what the escalation
+/// tests start from.
+struct RefinedGripperPlan {
+  GripperAndBox scene;
+  GraspProblem problem = scene.problem();
+  PlannerParams req = [this] {
+    PlannerParams r = small_unrefined_plan();
+    r.problem = problem.params();
+    r.refinement.candidates = 2;
+    r.refinement.steps = 5;
+    return r;
+  }();
+  PlanResult refined = plan(problem, req);
+};
+
 TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
-  const GripperAndBox scene;
-  const GraspProblem problem = scene.problem();
-  PlannerParams req = small_unrefined_plan();
-  req.problem = problem.params();
-  req.refinement.candidates = 2;
-  req.refinement.steps = 5;
-  const PlanResult refined = plan(problem, req);
+  RefinedGripperPlan base;
+  const GraspProblem& problem = base.problem;
+  PlannerParams& req = base.req;
+  const PlanResult& refined = base.refined;
   ASSERT_FALSE(refined.grasps.empty());
   EXPECT_FALSE(refined.escalated);
   const double eps = refined.grasps[0].quality.epsilon;
@@ -619,13 +631,10 @@ TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
 }
 
 TEST(Refinement, EscalationStopsOnceItsAimIsReachedAndRoundsChangeNothingElse) {
-  const GripperAndBox scene;
-  const GraspProblem problem = scene.problem();
-  PlannerParams req = small_unrefined_plan();
-  req.problem = problem.params();
-  req.refinement.candidates = 2;
-  req.refinement.steps = 5;
-  const PlanResult refined = plan(problem, req);
+  RefinedGripperPlan base;
+  const GraspProblem& problem = base.problem;
+  PlannerParams& req = base.req;
+  const PlanResult& refined = base.refined;
   ASSERT_FALSE(refined.grasps.empty());
   ASSERT_TRUE(refined.grasps[0].holds());
   const double eps = refined.grasps[0].quality.epsilon;
