@@ -4,7 +4,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dest=build/external/pcldata
-if [ -f "$dest/table_scene_mug_stereo_textured.pcd" ]; then exit 0; fi
+files="table_scene_mug_stereo_textured.pcd correspondence_grouping/milk_cartoon_all_small_clorox.pcd
+  correspondence_grouping/milk.pcd table_scene_lms400.pcd"
+have=1
+for f in $files; do [ -f "$dest/$(basename "$f")" ] || have=0; done
+if [ "$have" = 1 ]; then exit 0; fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 if ! (cd "$tmp" && apt-get download python3-pcl >/dev/null 2>&1); then
@@ -15,7 +19,7 @@ fi
 dpkg-deb -x "$tmp"/python3-pcl_*.deb "$tmp/x"
 src="$tmp/x/usr/share/doc/python3-pcl/examples/pcldata/tutorials"
 mkdir -p "$dest"
-for f in table_scene_mug_stereo_textured.pcd correspondence_grouping/milk_cartoon_all_small_clorox.pcd; do
+for f in $files; do
   if [ -f "$src/$f.gz" ]; then gunzip -c "$src/$f.gz" > "$dest/$(basename "$f")"; else cp "$src/$f" "$dest/"; fi
 done
 echo "fetch-pcl-data: $(ls "$dest" | tr '\n' ' ')"

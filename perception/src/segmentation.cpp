@@ -13,6 +13,7 @@
 #include <pcl/surface/convex_hull.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <tuple>
@@ -664,6 +665,30 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     ClusterOutcome outcome;
   };
   std::vector<Scored> scored;
+  // A cloud no larger than an object (an object scanned alone, as PCL's correspondence-grouping
+  // milk carton) has planes too: its own faces. A support holds what stands on it over its
+  // outline and hides what is under it, while an object's face has the rest of the object
+  // behind it, or beside its outline. In such a cloud, a plane with more points below it than
+  // above, or with less than half of the points above it over its outline, is a face and no
+  // candidate.
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (const auto& q : *cloud) {
+    lo = lo.cwiseMin(Eigen::Vector3f(q.x, q.y, q.z));
+    hi = hi.cwiseMax(Eigen::Vector3f(q.x, q.y, q.z));
+  }
+  const float cloud_extent = cloud->empty() ? 0.f : (hi - lo).maxCoeff();
+  const bool object_sized = cloud_extent <= params.cluster.max_extent_m;
+  int faces = 0;
+  auto is_face = [&](const Plane& plane, const ClusterOutcome& o) {
+    if (!object_sized) return false;
+    std::size_t above = 0, below = 0;
+    for (const auto& q : *cloud) {
+      const float h = plane.signed_distance(Eigen::Vector3f(q.x, q.y, q.z));
+      above += h >= params.cluster.min_height_m && h <= params.cluster.max_height_m;
+      below += h <= -params.cluster.min_height_m;
+    }
+    return below > above || 2 * o.above_points < above;
+  };
   PclCloud::Ptr remaining = cloud;
   const int max_planes = std::max(1, params.plane.max_candidates);
   for (int attempt = 0; attempt < max_planes; ++attempt) {
@@ -691,6 +716,10 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
       // A camera's own view never stands on its support: a plane through the sensor is seen edge-on.
       if (input.organized() && oriented.plane.d < 0.05f) continue;
       ClusterOutcome o = find_objects(cloud, oriented, params, tolerance, ctx);
+      if (is_face(oriented.plane, o)) {
+        ++faces;
+        continue;
+      }
       scored.push_back({std::move(oriented), std::move(o)});
     }
     scene.times.cluster_ms += ms_since(t2);
@@ -707,6 +736,12 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     ex.filter(*rest);
     remaining = rest;
   }
+  if (scored.empty() && faces > 0)
+    throw Error(ErrorKind::kNoPlane,
+                "no support plane: the cloud is object-sized (" +
+                    std::to_string(static_cast<int>(std::lround(1000 * cloud_extent))) + " mm) and " +
+                    (faces == 1 ? "its one plane has" : "each of its " + std::to_string(faces) + " planes has") +
+                    " most of the cloud below it or beside its outline: faces of an object, not a table");
   if (scored.empty()) {
     std::size_t behind = 0;
     for (const auto& q : *cloud) behind += q.z < 0;
@@ -764,7 +799,8 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     return std::to_string(scored.size()) + (scored.size() == 1 ? " plane" : " planes") +
            " tried; the largest: " + std::to_string(scored[top].plane.plane.inlier_count) + " inliers, " +
            std::to_string(o.above_points) + " points above it in " + std::to_string(o.clusters_total) + " clusters, " +
-           std::to_string(o.objects.size()) + " of them within the size bounds";
+           std::to_string(o.objects.size()) + " of them within the size bounds" +
+           (faces > 0 ? "; " + std::to_string(faces) + " more taken for faces of an object-sized cloud" : "");
   };
   const PlaneCandidate& chosen = scored[best].plane;
   ClusterOutcome& outcome = scored[best].outcome;

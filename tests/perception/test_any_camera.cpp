@@ -8,6 +8,7 @@
 
 #include "graspga/core/error.hpp"
 #include "graspga/core/mesh.hpp"
+#include "graspga/core/random.hpp"
 #include "graspga/perception/free_space.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/perceive.hpp"
@@ -281,6 +282,59 @@ TEST(ObjectAlone, CloudWithoutTableIsTheObject) {
   SegmentationParams no_table;
   no_table.no_table = true;
   EXPECT_TRUE(perceive(in, no_table, {}).warnings.empty());
+}
+
+// An object scanned alone from one side, as a carton: its front (90 x 200 mm, facing the camera
+// 0.6 m away) with a cap (50 mm across, 40 mm tall) and one side (60 mm deep), joined by a fold
+// rounded to 15 mm, 0.5 mm noise. The front is a plane with the cap standing on it, as on a
+// table, but with the side behind it; behind the side, the front stands beside its outline.
+TEST(ObjectAlone, TheSidesOfACartonSeenAloneAreNoTable) {
+  Rng rng(7);
+  Cloud c;
+  auto add = [&](float x, float y, float z) {
+    c.points.emplace_back(x + 0.0005f * static_cast<float>(normal(rng)), y + 0.0005f * static_cast<float>(normal(rng)),
+                          z + 0.0005f * static_cast<float>(normal(rng)));
+  };
+  const float r = 0.015f, x_fold = 0.045f - r, z0 = 0.6f;
+  for (float y = -0.1f; y <= 0.1f; y += 0.002f) {
+    for (float x = -0.045f; x <= x_fold; x += 0.002f) add(x, y, z0);  // front
+    for (float a = 0; a < 0.5f * float(M_PI); a += 0.002f / r)        // the fold
+      add(x_fold + r * std::sin(a), y, z0 + r * (1 - std::cos(a)));
+    for (float z = z0 + r; z <= z0 + 0.06f; z += 0.002f) add(0.045f, y, z);  // side
+  }
+  const float cap_r = 0.025f, cap_h = 0.04f;  // the cap: a closed cylinder on the front
+  for (float z = z0 - cap_h; z < z0; z += 0.002f)
+    for (float a = 0; a < 2 * float(M_PI); a += 0.002f / cap_r) add(cap_r * std::cos(a), cap_r * std::sin(a), z);
+  for (float x = -cap_r; x <= cap_r; x += 0.002f)
+    for (float y = -cap_r; y <= cap_r; y += 0.002f)
+      if (x * x + y * y < cap_r * cap_r) add(x, y, z0 - cap_h);
+  c.width = static_cast<int>(c.size());
+  const std::string dir = test::temp_dir("carton_alone");
+  save_cloud_pcd(dir + "/carton.pcd", c);
+  InputSpec in;
+  in.path = dir + "/carton.pcd";
+  const Perceived p = perceive(in, {}, {});
+  EXPECT_FALSE(p.scene.has_table) << p.scene.plane_report;
+  ASSERT_EQ(p.scene.objects.size(), 1u);
+  const ObjectSegment& o = p.scene.objects[0];
+  EXPECT_NEAR((o.bbox_max_C - o.bbox_min_C).maxCoeff(), 0.2f, 0.005f);
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_NE(p.warnings[0].find("faces of an object"), std::string::npos) << p.warnings[0];
+}
+
+// Real: PCL's correspondence-grouping model of the milk carton (two of its sides, 211 mm
+// across), an object alone. Its sides were taken for a table with a corner on it (62 mm).
+TEST(ObjectAlone, RealMilkCartonCloud) {
+  const std::string path = test::pcl_data() + "/milk.pcd";
+  GRASPGA_REQUIRE_FILE(path);
+  InputSpec in;
+  in.path = path;
+  const Perceived p = perceive(in, {}, {});
+  EXPECT_FALSE(p.scene.has_table) << p.scene.plane_report;
+  ASSERT_EQ(p.scene.objects.size(), 1u);
+  const ObjectSegment& o = p.scene.objects[0];
+  EXPECT_GT((o.bbox_max_C - o.bbox_min_C).maxCoeff(), 0.19f);
+  EXPECT_GT(o.points_C.size(), 2000u);
 }
 
 TEST(ObjectAlone, RealSprayCanCloud) {
