@@ -173,7 +173,9 @@ Perceived perceive_loaded_views(std::vector<LoadedInput> views, const std::vecto
                                 const std::vector<std::string>& names, const FusionParams& fusion,
                                 const SegmentationParams& params, const TargetSelector& target) {
   FusedInput fused = fuse_views(std::move(views), X_WC, names, fusion);
-  Perceived p = perceive_impl(std::move(fused.input), params, target, &fused.free_space);
+  SegmentationParams seen_from = params;  // the table is seen from above by some camera
+  for (const auto& v : fused.views) seen_from.plane.sensors_C.push_back(v.X_FC.translation().cast<float>());
+  Perceived p = perceive_impl(std::move(fused.input), seen_from, target, &fused.free_space);
   // Normals estimated on merged views face F's origin: turned to the side their view saw.
   for (auto& o : p.scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);
   p.views = std::move(fused.views);

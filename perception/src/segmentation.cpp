@@ -715,6 +715,11 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
       }
       // A camera's own view never stands on its support: a plane through the sensor is seen edge-on.
       if (input.organized() && oriented.plane.d < 0.05f) continue;
+      const auto& sensors = params.plane.sensors_C;
+      if (!sensors.empty() && std::none_of(sensors.begin(), sensors.end(), [&](const Eigen::Vector3f& o) {
+            return oriented.plane.signed_distance(o) >= 0.05f;
+          }))
+        continue;
       ClusterOutcome o = find_objects(cloud, oriented, params, tolerance, ctx);
       if (is_face(oriented.plane, o)) {
         ++faces;

@@ -177,6 +177,42 @@ TEST(Segmentation, ABumpWithinTheSurfacesOwnScatterIsAFragment) {
   EXPECT_FALSE(box(quiet)->fragment);
 }
 
+// A shelf board (z = 0, 0.8 x 0.8 m, points 5 mm apart) with a 60 mm box on it and a 150 mm
+// box under it, as an unorganized cloud: from both sides, the board carries a box seen whole,
+// the larger below. A camera in front, 0.3 m above the board, sees its top: given where the
+// sensor is, the side it cannot see is no candidate.
+TEST(Segmentation, APlaneIsASupportOnlyOnTheSideASensorSees) {
+  Cloud c;
+  for (float x = -0.4f; x <= 0.4f; x += 0.005f)
+    for (float y = -0.4f; y <= 0.4f; y += 0.005f) c.points.emplace_back(x, y, 0.f);
+  auto box = [&](float cx, float side, float z0, float z1) {  // four walls and the far end
+    for (float t = -side / 2; t <= side / 2; t += 0.005f)
+      for (float z = z0; z <= z1; z += 0.005f) {
+        c.points.emplace_back(cx + t, -side / 2, z);
+        c.points.emplace_back(cx + t, side / 2, z);
+        c.points.emplace_back(cx - side / 2, t, z);
+        c.points.emplace_back(cx + side / 2, t, z);
+      }
+    const float end = std::abs(z0) > std::abs(z1) ? z0 : z1;
+    for (float u = -side / 2; u <= side / 2; u += 0.005f)
+      for (float v = -side / 2; v <= side / 2; v += 0.005f) c.points.emplace_back(cx + u, v, end);
+  };
+  box(-0.15f, 0.06f, 0.01f, 0.06f);   // on the board
+  box(0.15f, 0.12f, -0.15f, -0.01f);  // under it
+  c.width = static_cast<int>(c.size());
+  c.height = 1;
+  SegmentationParams p;
+  const Scene both = segment_scene(c, p);
+  ASSERT_FALSE(both.objects.empty());
+  EXPECT_LT(both.plane.normal_C.z(), -0.99f);  // without the sensor: the side with the larger box
+  p.plane.sensors_C = {Eigen::Vector3f(0, -1.0f, 0.3f)};
+  const Scene seen = segment_scene(c, p);
+  EXPECT_GT(seen.plane.normal_C.z(), 0.99f);
+  ASSERT_EQ(seen.objects.size(), 1u);
+  EXPECT_NEAR(seen.objects[0].centroid_C.x(), -0.15f, 0.01f);
+  for (const auto& cand : seen.candidates) EXPECT_GT(cand.plane.signed_distance(p.plane.sensors_C[0]), 0.05f);
+}
+
 // Real recording (stereo, PCL tutorials): one mug on a table.
 TEST(Segmentation, RealMugOnTable) {
   const std::string path = test::pcl_data() + "/table_scene_mug_stereo_textured.pcd";

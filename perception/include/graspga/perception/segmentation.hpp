@@ -33,6 +33,11 @@ struct PlaneParams {
   double min_support_area_m2 = 0.02;
   /// Planes tried, largest first (each found among the points the previous ones left).
   int max_candidates = 4;
+  /// The sensors' positions in the input's frame, where they are known (fused views): a
+  /// support is seen from the side its objects stand on, so a plane's side with no sensor
+  /// 5 cm above it is no candidate (an unorganized cloud's planes are otherwise tried from
+  /// both sides). Empty: not known.
+  std::vector<Eigen::Vector3f> sensors_C;
 };
 
 struct ClusterParams {
