@@ -12,6 +12,7 @@
 #include "graspga/perception/camera.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/multiview.hpp"
+#include "graspga/perception/perceive.hpp"
 #include "graspga/perception/scene_page.hpp"
 #include "graspga/perception/scene_view.hpp"
 #include "graspga/perception/segmentation.hpp"
@@ -157,11 +158,11 @@ JudgedScene make_scene(const std::string& obj, const TriangleMesh& mesh, int pos
     spec.X_WC = poses.X_WC_true[0];  // the output frame: the first view's camera
     const auto t_seg = Clock::now();
     try {
-      FusedInput fused = fuse_views(std::move(views), poses.X_WC_given, names, bp.fusion);
-      Scene scene = segment_scene(fused.input.cloud, {});
-      for (auto& o : scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);
-      s.model = build_object_model(scene.objects.at(choose_target(scene, fused.input.cloud, {})), scene.plane, recon,
-                                   &fused.free_space);
+      // As `graspga plan VIEW0 VIEW1 ...` perceives them (segmentation knowing the cameras).
+      const Perceived fused = perceive_loaded_views(std::move(views), poses.X_WC_given, names, bp.fusion, {}, {});
+      if (fused.target < 0) throw Error(ErrorKind::kNoObject, fused.target_error);
+      s.model = build_object_model(fused.scene.objects.at(static_cast<std::size_t>(fused.target)), fused.scene.plane,
+                                   recon, &fused.free_space);
       // How far the fused views put the object from where it is: the error of each view's
       // pose at the object's centre (its mid-height on its axis), and in angle.
       const Eigen::Vector3d centre_W = (spec.objects[0].X_WO * Eigen::Vector3f(0, 0, 0.05f)).cast<double>();

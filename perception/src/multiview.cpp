@@ -22,6 +22,7 @@
 #include "graspga/core/parallel.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/pcd_header.hpp"
+#include "graspga/perception/segmentation.hpp"
 #include "pcl_bridge.hpp"
 
 namespace graspga {
@@ -786,6 +787,34 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
   }
   in.cloud.width = static_cast<int>(in.cloud.points.size());
   in.cloud.height = 1;
+  // The edge of what each view measured where no other view measured anything well inside its
+  // image (10 px from its border; anything within 3 px, a depth edge's dropout aside): an
+  // object reaching there may go on beyond every view (segmentation's `cut` by
+  // `image_border`). Another view that measured there saw on, or saw what hides the rest (as
+  // any one view may).
+  const int inside_px = 10, near_px = 3;
+  auto measured_near = [&](std::size_t j, const Eigen::Vector3f& p_F) {
+    const Cloud& c = views[j].cloud;
+    const auto& K = views[j].intrinsics;
+    if (!c.organized() || !K || !K->valid()) return false;
+    const Eigen::Vector3f q = X_CF[j] * p_F;
+    if (!(q.z() > 0)) return false;
+    const double u = K->fx * q.x() / q.z() + K->cx, v = K->fy * q.y() / q.z() + K->cy;
+    if (!(u >= inside_px && u <= c.width - 1 - inside_px && v >= inside_px && v <= c.height - 1 - inside_px))
+      return false;
+    const int u0 = static_cast<int>(std::lround(u)), v0 = static_cast<int>(std::lround(v));
+    for (int dv = -near_px; dv <= near_px; ++dv)
+      for (int du = -near_px; du <= near_px; ++du)
+        if (is_finite(c.points[static_cast<std::size_t>(v0 + dv) * c.width + (u0 + du)])) return true;
+    return false;
+  };
+  for (std::size_t k = 0; k < n; ++k)
+    for (const Eigen::Vector3f& p_C : measured_edge(views[k].cloud)) {
+      const Eigen::Vector3f p_F = f.views[k].X_FC.cast<float>() * p_C;
+      bool covered = false;
+      for (std::size_t j = 0; j < n && !covered; ++j) covered = j != k && measured_near(j, p_F);
+      if (!covered) f.edge_points.push_back(p_F);
+    }
   f.free_space = FreeSpace::combine(std::move(seen), X_CF);
   f.oriented.points.reserve(target->size());
   f.oriented.normals.reserve(target->size());

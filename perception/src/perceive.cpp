@@ -175,6 +175,7 @@ Perceived perceive_loaded_views(std::vector<LoadedInput> views, const std::vecto
   FusedInput fused = fuse_views(std::move(views), X_WC, names, fusion);
   SegmentationParams seen_from = params;  // the table is seen from above by some camera
   for (const auto& v : fused.views) seen_from.plane.sensors_C.push_back(v.X_FC.translation().cast<float>());
+  seen_from.edge_points_C = std::move(fused.edge_points);
   Perceived p = perceive_impl(std::move(fused.input), seen_from, target, &fused.free_space);
   // Normals estimated on merged views face F's origin: turned to the side their view saw.
   for (auto& o : p.scene.objects) orient_like(o.normals_C, o.points_C, fused.oriented);

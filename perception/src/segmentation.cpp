@@ -81,37 +81,46 @@ struct StatusContext {
   float max_range = 0;
 };
 
+}  // namespace
+
+std::vector<Eigen::Vector3f> measured_edge(const Cloud& input) {
+  std::vector<Eigen::Vector3f> edge;
+  if (!input.organized()) return edge;
+  // In each row and column, the first 3 finite pixels from each side, if they are within
+  // 40 px of the image border (sensors leave a margin without depth: a Kinect's top rows and
+  // left columns).
+  const int W = input.width, H = input.height, band = 3, margin = 40;
+  auto at = [&](int u, int v) -> const Eigen::Vector3f& { return input.points[static_cast<std::size_t>(v) * W + u]; };
+  auto walk = [&](int u, int v, int du, int dv, int steps) {
+    int taken = 0;
+    for (int k = 0; k < steps && taken < band; ++k, u += du, v += dv) {
+      if (!is_finite(at(u, v))) {
+        if (taken > 0) return;
+        continue;
+      }
+      edge.push_back(at(u, v));
+      ++taken;
+    }
+  };
+  for (int v = 0; v < H; ++v) {
+    walk(0, v, 1, 0, std::min(margin, W));
+    walk(W - 1, v, -1, 0, std::min(margin, W));
+  }
+  for (int u = 0; u < W; ++u) {
+    walk(u, 0, 0, 1, std::min(margin, H));
+    walk(u, H - 1, 0, -1, std::min(margin, H));
+  }
+  return edge;
+}
+
+namespace {
+
 StatusContext make_status_context(const Cloud& input, const SegmentationParams& params) {
   StatusContext ctx;
   const auto& pp = params.preprocess;
   const float leaf = static_cast<float>(pp.voxel_leaf_m > 0 ? pp.voxel_leaf_m : 0.005);
   ctx.reach = 1.5f * leaf;
-  if (input.organized()) {
-    // The edge of what was measured: in each row and column, the first 3 finite pixels from
-    // each side, if they are within 40 px of the image border (sensors leave a margin without
-    // depth: a Kinect's top rows and left columns).
-    const int W = input.width, H = input.height, band = 3, margin = 40;
-    auto at = [&](int u, int v) -> const Eigen::Vector3f& { return input.points[static_cast<std::size_t>(v) * W + u]; };
-    auto walk = [&](int u, int v, int du, int dv, int steps) {
-      int taken = 0;
-      for (int k = 0; k < steps && taken < band; ++k, u += du, v += dv) {
-        if (!is_finite(at(u, v))) {
-          if (taken > 0) return;
-          continue;
-        }
-        ctx.border_points.push_back(at(u, v));
-        ++taken;
-      }
-    };
-    for (int v = 0; v < H; ++v) {
-      walk(0, v, 1, 0, std::min(margin, W));
-      walk(W - 1, v, -1, 0, std::min(margin, W));
-    }
-    for (int u = 0; u < W; ++u) {
-      walk(u, 0, 0, 1, std::min(margin, H));
-      walk(u, H - 1, 0, -1, std::min(margin, H));
-    }
-  }
+  ctx.border_points = input.organized() ? measured_edge(input) : params.edge_points_C;
   ctx.crop = pp.crop_box_enabled();
   ctx.crop_min = pp.crop_min_m;
   ctx.crop_max = pp.crop_max_m;

@@ -178,6 +178,36 @@ TEST(Fusion, AFarFloorsNoiseIsNotTakenForObjects) {
   EXPECT_LT(s.plane.d, 0.9f) << s.plane_report;
 }
 
+// A glass at the left border of one view (the camera moved right by half the image's width at
+// the glass) is cut by that view's border; fused with a view that sees it whole it is
+// complete, fused with a second view cut the same way it stays cut.
+TEST(Fusion, AnObjectIsCutByTheBorderOnlyWhereNoViewSeesOn) {
+  scenegen::ViewParams vp;
+  vp.distance_m = 0.6;
+  const auto spec = scenegen::make_tabletop_scene({"glass"}, vp, 4);
+  auto view = [&](float shift_px, std::uint64_t seed) {
+    scenegen::SceneSpec v = spec;
+    const Eigen::Vector3f right_W = v.X_WC.linear() * Eigen::Vector3f::UnitX();
+    v.X_WC.translation() += right_W * (0.6f * shift_px / 525.f);
+    v.seed = seed;
+    return std::make_pair(make_depth_input(scenegen::render(v).depth, v.K), v.X_WC.cast<double>());
+  };
+  const auto cut = view(319.5f, 1), cut_too = view(325.f, 2), whole = view(0, 3);
+  auto glass_status = [](const Perceived& p) {
+    EXPECT_EQ(p.scene.objects.size(), 1u) << p.scene.plane_report;
+    return p.scene.objects.empty() ? std::string("none") : std::string(p.scene.objects[0].status());
+  };
+  EXPECT_EQ(glass_status(perceive_loaded(cut.first, {}, {})), "cut");
+  FusionParams fp;
+  fp.refine = false;  // the poses are exact
+  const Perceived seen =
+      perceive_loaded_views({cut.first, whole.first}, {cut.second, whole.second}, {"cut", "whole"}, fp, {}, {});
+  EXPECT_EQ(glass_status(seen), "complete");
+  const Perceived twice =
+      perceive_loaded_views({cut.first, cut_too.first}, {cut.second, cut_too.second}, {"cut", "cut too"}, fp, {}, {});
+  EXPECT_EQ(glass_status(twice), "cut");
+}
+
 TEST(Fusion, ViewsThatDoNotOverlapAreRefused) {
   scenegen::ViewParams vp;
   const auto spec = scenegen::make_tabletop_scene({"glass"}, vp, 2);

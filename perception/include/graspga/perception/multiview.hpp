@@ -91,6 +91,9 @@ struct FusedInput {
   /// F: orient_like() uses them to give segmented normals their side.
   Cloud oriented;
   std::vector<ViewReport> views;
+  /// The points at the edge of what a view measured (measured_edge()) that no other view
+  /// sees well inside its image, in F: where an object may go on beyond every view.
+  std::vector<Eigen::Vector3f> edge_points;
   Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();  ///< F in the poses' world (= X_WC of view 0)
   std::vector<std::string> warnings;
   double ms = 0;

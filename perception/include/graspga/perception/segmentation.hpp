@@ -95,6 +95,11 @@ struct SegmentationParams {
   /// perceive() also does so, with a warning, when no support plane carries an object and
   /// the whole cloud is of object size (at most ClusterParams::max_extent_m).
   bool no_table = false;
+  /// For an unorganized input fused from organized views: the points at the edge of what
+  /// the views measured that no other view sees well inside its image (fuse_views() finds
+  /// them), in the input's frame. They stand for an organized input's image border: an
+  /// object reaching them is `cut` by `image_border`.
+  std::vector<Eigen::Vector3f> edge_points_C;
 };
 
 /// A plane n . p + d = 0 with unit normal n pointing up, to the side the objects stand on
@@ -156,6 +161,10 @@ struct Scene {
   std::vector<std::string> warnings;
   StageTimes times;
 };
+
+/// The edge of what an organized input measured: in each row and column, the first 3 finite
+/// pixels from each side within 40 px of the image border. Empty for an unorganized input.
+std::vector<Eigen::Vector3f> measured_edge(const Cloud& input);
 
 /// Segments a table-top scene. Input in the camera optical frame (or any frame whose
 /// origin is the sensor; a world-frame scan works without `up_hint_C` too).
