@@ -630,6 +630,40 @@ TEST(Refinement, EscalatesOnlyWhenTheBestGraspIsWeakAndNeverMakesItWorse) {
   EXPECT_EQ(same.grasps[0].pregrasp.genes, refined.grasps[0].pregrasp.genes);
 }
 
+TEST(Refinement, HalvingTheEscalationKeepsItsBestClimbsWholeAndIsThreadSafe) {
+  RefinedGripperPlan base;
+  const GraspProblem& problem = base.problem;
+  PlannerParams& req = base.req;
+  ASSERT_FALSE(base.refined.grasps.empty());
+  req.escalation.below = base.refined.grasps[0].quality.epsilon + 1.0;  // out of reach: all steps
+  req.escalation.candidates = 6;
+  req.escalation.steps = 40;
+  const PlanResult one_pass = plan(problem, req);
+  req.escalation.halve_every = 10;  // 6 climbs, then 3, 2, 1
+  const PlanResult halved = plan(problem, req);
+  req.search.threads = 2;
+  const PlanResult halved2 = plan(problem, req);
+  ASSERT_TRUE(halved.escalated);
+  EXPECT_EQ(halved.escalation_steps, 40);
+  ASSERT_EQ(halved.grasps.size(), halved2.grasps.size());
+  for (std::size_t i = 0; i < halved.grasps.size(); ++i)
+    EXPECT_EQ(halved.grasps[i].pregrasp.genes, halved2.grasps[i].pregrasp.genes) << i;
+  // The climb that went on to the end took the same 40 steps as in one pass (its own random
+  // stream): its grasp is one of the one-pass grasps. The others stopped early, so the two
+  // results are not the same.
+  std::size_t whole = 0, same_rank = 0;
+  for (std::size_t i = 0; i < halved.grasps.size(); ++i) {
+    for (const auto& g : one_pass.grasps) whole += g.pregrasp.genes == halved.grasps[i].pregrasp.genes;
+    same_rank += i < one_pass.grasps.size() && one_pass.grasps[i].pregrasp.genes == halved.grasps[i].pregrasp.genes;
+  }
+  EXPECT_GE(whole, 1u);
+  EXPECT_LT(same_rank, halved.grasps.size());
+  // Never worse than where the escalation started.
+  EXPECT_GE(halved.grasps[0].holds(), base.refined.grasps[0].holds());
+  if (base.refined.grasps[0].holds())
+    EXPECT_GE(halved.grasps[0].quality.epsilon, base.refined.grasps[0].quality.epsilon);
+}
+
 TEST(Refinement, EscalationStopsOnceItsAimIsReachedAndRoundsChangeNothingElse) {
   RefinedGripperPlan base;
   const GraspProblem& problem = base.problem;

@@ -109,9 +109,12 @@ struct Stages {
 /// on the thread count.
 /// `stop_after(grasps)`, when given, is asked after every `round` steps of all the climbs:
 /// true ends them there (each climb's random stream goes on from round to round, so without
-/// a stop the result is that of one pass). Returns the steps each climb took.
+/// a stop the result is that of one pass). With `halve` > 0, after every `halve` steps only
+/// the better half of the climbs goes on (successive halving; rounds of `halve` steps, the
+/// stop asked after each). Returns the steps the longest climb took.
 int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::size_t count, int steps, int stream_base,
-                    int round = 0, const std::function<bool(const std::vector<PlannedGrasp>&)>& stop_after = {}) {
+                    int round = 0, const std::function<bool(const std::vector<PlannedGrasp>&)>& stop_after = {},
+                    int halve = 0) {
   const Evaluator& ev = st.ev;
   const WrenchQualityParams wrench = st.params.wrench();
   const GeneBounds& b = st.objective.bounds();
@@ -163,13 +166,23 @@ int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::si
   };
   std::vector<EvalWorkspace> ws;
   for (std::size_t w = 0; w < worker_count(n, st.threads); ++w) ws.push_back(ev.make_workspace());
-  const int per_round = stop_after && round > 0 ? round : steps;
+  const int per_round = halve > 0 ? halve : stop_after && round > 0 ? round : steps;
+  std::vector<std::size_t> active(n);
+  for (std::size_t i = 0; i < n; ++i) active[i] = i;
   int done = 0;
   while (done < steps) {
     const int now = std::min(per_round, steps - done);
-    parallel_for(n, st.threads, [&](std::size_t i, std::size_t w) { climb(i, ws[w], now); });
+    parallel_for(active.size(), st.threads, [&](std::size_t k, std::size_t w) { climb(active[k], ws[w], now); });
     done += now;
     if (stop_after && done < steps && stop_after(grasps)) break;
+    if (halve > 0 && active.size() > 1) {  // the better half goes on (ties: lower Q, then rank)
+      std::stable_sort(active.begin(), active.end(), [&](std::size_t a, std::size_t b) {
+        const auto ka = closeness(grasps[a]), kb = closeness(grasps[b]);
+        return ka != kb ? ka > kb : grasps[a].pregrasp.q_mm < grasps[b].pregrasp.q_mm;
+      });
+      active.resize((active.size() + 1) / 2);
+      std::sort(active.begin(), active.end());
+    }
   }
   return done;
 }
@@ -298,7 +311,10 @@ PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const 
         return best != gs.end() && best->holds() && best->quality.epsilon >= es.below;
       };
       out.escalation_steps =
-          refine_executed(st, out.grasps, es.candidates, es.steps, 2000, es.check_every, aim_reached);
+          refine_executed(st, out.grasps, es.candidates, es.steps, 2000, es.check_every,
+                          es.check_every > 0 ? std::function<bool(const std::vector<PlannedGrasp>&)>(aim_reached)
+                                             : std::function<bool(const std::vector<PlannedGrasp>&)>(),
+                          es.halve_every);
       std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     }
   }

@@ -168,6 +168,11 @@ struct EscalationParams {
   /// best. Off by default: 10 halves the slowest plans but holds in fewer fused scenes
   /// (docs/holding-results.md, "Stopping the escalation early").
   int check_every = 0;
+  /// > 0: successive halving. The climbs go in rounds of this many steps; after each round
+  /// only the better half (by how close each is to holding, then epsilon) climbs on, so the
+  /// best few still take all `steps` while the hopeless ones stop early. 0: every climb takes
+  /// all `steps`.
+  int halve_every = 0;
 };
 
 /// Everything `plan` takes, by stage. PlannerParams{} is the default planner;
@@ -237,7 +242,8 @@ void visit(V& v, SearchParams& p) {
   v.value("restarts", p.restarts, "independent optimiser runs sharing the budget, their candidates pooled", 1, 64);
   v.value("seed", p.seed, "random seed: the same seed gives the same result for any --threads", std::uint64_t{0},
           ~std::uint64_t{0});
-  v.value("threads", p.threads, "threads of every stage: the fusion, the grids, the search, the execution (0 = all cores)", 0, 1024);
+  v.value("threads", p.threads,
+          "threads of every stage: the fusion, the grids, the search, the execution (0 = all cores)", 0, 1024);
   v.value("population", p.ga.population, "GA population n, even (the population holds n + 2)", 2, 1000000);
   v.value("pc", p.ga.p_crossover, "GA crossover probability", 0.0, 1.0);
   v.value("pm", p.ga.p_mutation, "GA mutation probability per gene", 0.0, 1.0);
@@ -293,6 +299,10 @@ void visit(V& v, EscalationParams& p) {
   v.value("escalate-check", p.check_every,
           "escalation: every N steps, stop once the best grasp holds with epsilon at least "
           "--escalate-below (faster on weak cases, less robust); 0: always all --escalate-steps",
+          0, 10000);
+  v.value("escalate-halve", p.halve_every,
+          "escalation: every N steps, only the better half of the climbs goes on (the best few still take all "
+          "--escalate-steps); 0: every climb takes them all",
           0, 10000);
 }
 
