@@ -716,6 +716,7 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
           full.inliers->indices.push_back(static_cast<int>(i));
       }
     }
+    const std::size_t this_plane = scored.size();  // its senses' entries start here
     for (int sense = 0; sense < (both_senses ? 2 : 1); ++sense) {
       PlaneCandidate oriented = full;
       if (sense == 1) {
@@ -739,8 +740,11 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
     scene.times.cluster_ms += ms_since(t2);
     // The first plane with an object seen whole on it and no furniture is the table (the
     // common case: a table top larger than anything else in view): no need to look further.
-    // A floor carries furniture, a wall nothing: those make the search go on.
-    if (!scored.empty() && scored.back().outcome.complete() > 0 && scored.back().outcome.furniture == 0) break;
+    // A floor carries furniture, a wall nothing: those make the search go on. (Either sense
+    // of the plane, for an unorganized cloud.)
+    if (std::any_of(scored.begin() + static_cast<std::ptrdiff_t>(this_plane), scored.end(),
+                    [](const Scored& c) { return c.outcome.complete() > 0 && c.outcome.furniture == 0; }))
+      break;
     // Remove this plane's inliers and look for the next one.
     auto rest = std::make_shared<PclCloud>();
     pcl::ExtractIndices<pcl::PointXYZ> ex;
