@@ -13,9 +13,9 @@
 #include <pcl/surface/convex_hull.h>
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <unordered_map>
 
@@ -676,10 +676,10 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   std::vector<Scored> scored;
   // A cloud no larger than an object (an object scanned alone, as PCL's correspondence-grouping
   // milk carton) has planes too: its own faces. A support holds what stands on it over its
-  // outline and hides what is under it, while an object's face has the rest of the object
-  // behind it, or beside its outline. In such a cloud, a plane with more points below it than
-  // above, or with less than half of the points above it over its outline, is a face and no
-  // candidate.
+  // outline, while an object's face has the rest of the object beside its outline. In such a
+  // cloud, a plane with less than half of the points above it over its outline is a face and
+  // no candidate. (What lies below a plane says nothing: a table's apron or legs, seen from a
+  // low view past its edge, are below a support too.)
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
   for (const auto& q : *cloud) {
     lo = lo.cwiseMin(Eigen::Vector3f(q.x, q.y, q.z));
@@ -690,13 +690,12 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   int faces = 0;
   auto is_face = [&](const Plane& plane, const ClusterOutcome& o) {
     if (!object_sized) return false;
-    std::size_t above = 0, below = 0;
+    std::size_t above = 0;
     for (const auto& q : *cloud) {
       const float h = plane.signed_distance(Eigen::Vector3f(q.x, q.y, q.z));
       above += h >= params.cluster.min_height_m && h <= params.cluster.max_height_m;
-      below += h <= -params.cluster.min_height_m;
     }
-    return below > above || 2 * o.above_points < above;
+    return 2 * o.above_points < above;
   };
   PclCloud::Ptr remaining = cloud;
   const int max_planes = std::max(1, params.plane.max_candidates);

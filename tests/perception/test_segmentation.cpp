@@ -213,6 +213,35 @@ TEST(Segmentation, APlaneIsASupportOnlyOnTheSideASensorSees) {
   for (const auto& cand : seen.candidates) EXPECT_GT(cand.plane.signed_distance(p.plane.sensors_C[0]), 0.05f);
 }
 
+// A cropped table corner (0.5 x 0.4 m, 0.5 m below the sensor, up given) with a 60 mm box on it
+// and its apron (0.44 x 0.1 m, set 3 cm in, seen from a low view past the edge): the cloud is
+// object-sized and has more points below the table than above it, yet the table holds the
+// box over its outline: it is the support, not a face.
+TEST(Segmentation, ATablesApronDoesNotMakeItAFace) {
+  Cloud c;
+  for (float x = -0.25f; x <= 0.25f; x += 0.005f)
+    for (float y = -0.2f; y <= 0.2f; y += 0.005f) c.points.emplace_back(x, y, -0.5f);
+  for (float x = -0.22f; x <= 0.22f; x += 0.005f)
+    for (float z = -0.62f; z <= -0.52f; z += 0.005f) c.points.emplace_back(x, -0.17f, z);
+  for (float t = -0.03f; t <= 0.03f; t += 0.005f)
+    for (float z = -0.495f; z <= -0.44f; z += 0.005f) {
+      c.points.emplace_back(t, -0.03f, z);
+      c.points.emplace_back(t, 0.03f, z);
+      c.points.emplace_back(-0.03f, t, z);
+      c.points.emplace_back(0.03f, t, z);
+    }
+  for (float u = -0.03f; u <= 0.03f; u += 0.005f)
+    for (float v = -0.03f; v <= 0.03f; v += 0.005f) c.points.emplace_back(u, v, -0.44f);
+  c.width = static_cast<int>(c.size());
+  c.height = 1;
+  SegmentationParams p;
+  p.plane.up_hint_C = Eigen::Vector3f(0, 0, 1);
+  const Scene s = segment_scene(c, p);
+  EXPECT_NEAR(s.plane.d, 0.5f, 0.01f) << s.plane_report;
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_NEAR(s.objects[0].height_m, 0.06f, 0.01f);
+}
+
 // Real recording (stereo, PCL tutorials): one mug on a table.
 TEST(Segmentation, RealMugOnTable) {
   const std::string path = test::pcl_data() + "/table_scene_mug_stereo_textured.pcd";
