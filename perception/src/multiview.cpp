@@ -797,12 +797,11 @@ FusedInput fuse_views(std::vector<LoadedInput> views, const std::vector<Eigen::I
     const Cloud& c = views[j].cloud;
     const auto& K = views[j].intrinsics;
     if (!c.organized() || !K || !K->valid()) return false;
-    const Eigen::Vector3f q = X_CF[j] * p_F;
-    if (!(q.z() > 0)) return false;
-    const double u = K->fx * q.x() / q.z() + K->cx, v = K->fy * q.y() / q.z() + K->cy;
-    if (!(u >= inside_px && u <= c.width - 1 - inside_px && v >= inside_px && v <= c.height - 1 - inside_px))
+    const auto uv = project(*K, X_CF[j] * p_F);
+    if (!uv || !(uv->x() >= inside_px && uv->x() <= c.width - 1 - inside_px && uv->y() >= inside_px &&
+                 uv->y() <= c.height - 1 - inside_px))
       return false;
-    const int u0 = static_cast<int>(std::lround(u)), v0 = static_cast<int>(std::lround(v));
+    const int u0 = static_cast<int>(std::lround(uv->x())), v0 = static_cast<int>(std::lround(uv->y()));
     for (int dv = -near_px; dv <= near_px; ++dv)
       for (int du = -near_px; du <= near_px; ++du)
         if (is_finite(c.points[static_cast<std::size_t>(v0 + dv) * c.width + (u0 + du)])) return true;

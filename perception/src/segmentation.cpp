@@ -1,6 +1,7 @@
 #include "graspga/perception/segmentation.hpp"
 
 #include <pcl/ModelCoefficients.h>
+#include <pcl/common/common.h>
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/project_inliers.h>
 #include <pcl/features/normal_3d.h>
@@ -15,7 +16,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <tuple>
 #include <unordered_map>
 
@@ -680,12 +680,9 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params) {
   // cloud, a plane with less than half of the points above it over its outline is a face and
   // no candidate. (What lies below a plane says nothing: a table's apron or legs, seen from a
   // low view past its edge, are below a support too.)
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
-  for (const auto& q : *cloud) {
-    lo = lo.cwiseMin(Eigen::Vector3f(q.x, q.y, q.z));
-    hi = hi.cwiseMax(Eigen::Vector3f(q.x, q.y, q.z));
-  }
-  const float cloud_extent = cloud->empty() ? 0.f : (hi - lo).maxCoeff();
+  pcl::PointXYZ lo, hi;
+  if (!cloud->empty()) pcl::getMinMax3D(*cloud, lo, hi);
+  const float cloud_extent = cloud->empty() ? 0.f : (hi.getVector3fMap() - lo.getVector3fMap()).maxCoeff();
   const bool object_sized = cloud_extent <= params.cluster.max_extent_m;
   int faces = 0;
   auto is_face = [&](const Plane& plane, const ClusterOutcome& o) {

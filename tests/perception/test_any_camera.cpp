@@ -258,16 +258,21 @@ TEST(FreeSpace, UnorganizedViewFromItsOriginIsKnownAMergedCloudIsNot) {
   EXPECT_FALSE(FreeSpace::from_input(merged, std::nullopt).known());
 }
 
+/// `c` written as cloud.pcd in a fresh temporary folder: the input a user would give.
+InputSpec saved_as_pcd(const Cloud& c, const std::string& folder) {
+  InputSpec in;
+  in.path = test::temp_dir(folder) + "/cloud.pcd";
+  save_cloud_pcd(in.path, c);
+  return in;
+}
+
 TEST(ObjectAlone, CloudWithoutTableIsTheObject) {
   // Points all round a glass and nothing else: no table, one object, no completion.
   const TriangleMesh glass = scenegen::make_sample_object("glass");
   Cloud c;
   c.points = sample_surface(glass, 4000, 3);
   c.width = static_cast<int>(c.size());
-  const std::string dir = test::temp_dir("alone");
-  save_cloud_pcd(dir + "/glass.pcd", c);
-  InputSpec in;
-  in.path = dir + "/glass.pcd";
+  const InputSpec in = saved_as_pcd(c, "alone");
   const Perceived p = perceive(in, {}, {});
   EXPECT_FALSE(p.scene.has_table);
   ASSERT_EQ(p.scene.objects.size(), 1u);
@@ -309,11 +314,7 @@ TEST(ObjectAlone, TheSidesOfACartonSeenAloneAreNoTable) {
     for (float y = -cap_r; y <= cap_r; y += 0.002f)
       if (x * x + y * y < cap_r * cap_r) add(x, y, z0 - cap_h);
   c.width = static_cast<int>(c.size());
-  const std::string dir = test::temp_dir("carton_alone");
-  save_cloud_pcd(dir + "/carton.pcd", c);
-  InputSpec in;
-  in.path = dir + "/carton.pcd";
-  const Perceived p = perceive(in, {}, {});
+  const Perceived p = perceive(saved_as_pcd(c, "carton_alone"), {}, {});
   EXPECT_FALSE(p.scene.has_table) << p.scene.plane_report;
   ASSERT_EQ(p.scene.objects.size(), 1u);
   const ObjectSegment& o = p.scene.objects[0];

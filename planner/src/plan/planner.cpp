@@ -107,14 +107,13 @@ struct Stages {
 /// The refinement (and the escalation): each of the first `count` grasps climbs `steps`
 /// steps with its own random stream (stream_base + its rank), so the result does not depend
 /// on the thread count.
-/// `stop_after(grasps)`, when given, is asked after every `round` steps of all the climbs:
-/// true ends them there (each climb's random stream goes on from round to round, so without
-/// a stop the result is that of one pass). With `halve` > 0, after every `halve` steps only
-/// the better half of the climbs goes on (successive halving; rounds of `halve` steps, the
-/// stop asked after each). Returns the steps the longest climb took.
+/// With `round` > 0 the climbs go in rounds of that many steps (each climb's random stream goes
+/// on from round to round, so the rounds alone change nothing): after each, `stop_after(grasps)`,
+/// when given, ends them all if true, and with `halve` only the better half climbs on
+/// (successive halving). Returns the steps the longest climb took.
 int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::size_t count, int steps, int stream_base,
-                    int round = 0, const std::function<bool(const std::vector<PlannedGrasp>&)>& stop_after = {},
-                    int halve = 0) {
+                    int round = 0, bool halve = false,
+                    const std::function<bool(const std::vector<PlannedGrasp>&)>& stop_after = {}) {
   const Evaluator& ev = st.ev;
   const WrenchQualityParams wrench = st.params.wrench();
   const GeneBounds& b = st.objective.bounds();
@@ -166,7 +165,7 @@ int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::si
   };
   std::vector<EvalWorkspace> ws;
   for (std::size_t w = 0; w < worker_count(n, st.threads); ++w) ws.push_back(ev.make_workspace());
-  const int per_round = halve > 0 ? halve : stop_after && round > 0 ? round : steps;
+  const int per_round = round > 0 ? round : steps;
   std::vector<std::size_t> active(n);
   for (std::size_t i = 0; i < n; ++i) active[i] = i;
   int done = 0;
@@ -175,7 +174,7 @@ int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::si
     parallel_for(active.size(), st.threads, [&](std::size_t k, std::size_t w) { climb(active[k], ws[w], now); });
     done += now;
     if (stop_after && done < steps && stop_after(grasps)) break;
-    if (halve > 0 && active.size() > 1) {  // the better half goes on (ties: lower Q, then rank)
+    if (halve && active.size() > 1) {  // the better half goes on (ties: lower Q, then rank)
       std::stable_sort(active.begin(), active.end(), [&](std::size_t a, std::size_t b) {
         const auto ka = closeness(grasps[a]), kb = closeness(grasps[b]);
         return ka != kb ? ka > kb : grasps[a].pregrasp.q_mm < grasps[b].pregrasp.q_mm;
@@ -304,17 +303,17 @@ PlanResult plan(const GraspProblem& problem, const PlannerParams& params, const 
     if (es.below > 0 && es.candidates > 0 && es.steps > 0 && !out.grasps.empty() &&
         (!out.grasps.front().holds() || out.grasps.front().quality.epsilon < es.below)) {
       out.escalated = true;
-      // Until the best holds with an epsilon of `below` (what triggered the escalation is gone).
+      // With check_every: until the best holds with an epsilon of `below` (what triggered the
+      // escalation is gone).
       auto aim_reached = [&](const std::vector<PlannedGrasp>& gs) {
+        if (es.check_every <= 0) return false;
         const auto best = std::max_element(gs.begin(), gs.end(),
                                            [&](const PlannedGrasp& a, const PlannedGrasp& b) { return by_key(b, a); });
         return best != gs.end() && best->holds() && best->quality.epsilon >= es.below;
       };
       out.escalation_steps =
-          refine_executed(st, out.grasps, es.candidates, es.steps, 2000, es.check_every,
-                          es.check_every > 0 ? std::function<bool(const std::vector<PlannedGrasp>&)>(aim_reached)
-                                             : std::function<bool(const std::vector<PlannedGrasp>&)>(),
-                          es.halve_every);
+          refine_executed(st, out.grasps, es.candidates, es.steps, 2000,
+                          es.halve_every > 0 ? es.halve_every : es.check_every, es.halve_every > 0, aim_reached);
       std::stable_sort(out.grasps.begin(), out.grasps.end(), by_key);
     }
   }
