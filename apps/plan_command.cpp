@@ -115,9 +115,6 @@ struct PlanRun {
   const PlanResult& result;
 };
 
-/// A contact farther than this from every observed point lies on inferred surface.
-constexpr double kObservedWithinM = 0.01;
-
 /// One reported grasp. Poses in O, and in the output frame: the camera frame C (F with
 /// several views; then, with X_WF, also in W as *_world) or, when `world`, in W only.
 json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGrasp& c, std::size_t rank,

@@ -259,7 +259,8 @@ std::string csv_line(const BenchmarkRow& r) {
 
 std::string csv_header(const CandidateRow*) {
   return "hand,config,object,pose,view,rank,q_mm,model_holds,start_clear,standoff_mm,approach_z,model_epsilon,"
-         "model_contacts,model_contact_links,gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts\n";
+         "model_contacts,model_contact_links,gt_pregrasp_collision_free,gt_force_closure,gt_epsilon,gt_contacts,"
+         "contacts_on_inferred,farthest_from_observed_mm\n";
 }
 
 std::string csv_line(const CandidateRow& c) {
@@ -267,7 +268,8 @@ std::string csv_line(const CandidateRow& c) {
   s << c.hand << ',' << c.config << ',' << c.object << ',' << c.pose << ',' << c.view << ',' << c.rank << ',' << c.q_mm
     << ',' << c.model_holds << ',' << c.start_clear << ',' << c.standoff_mm << ',' << c.approach_z << ','
     << c.model_epsilon << ',' << c.model_contacts << ',' << c.model_contact_links << ',' << c.gt_pregrasp_collision_free
-    << ',' << c.gt_force_closure << ',' << c.gt_epsilon << ',' << c.gt_contacts << '\n';
+    << ',' << c.gt_force_closure << ',' << c.gt_epsilon << ',' << c.gt_contacts << ',' << c.contacts_on_inferred << ','
+    << c.farthest_from_observed_mm << '\n';
   return s.str();
 }
 
@@ -356,11 +358,36 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
                   reachable = reachable || w.success();
                   ct.model_holds += g.holds();
                   ct.model_and_truth_hold += g.holds() && w.success();
-                  if (on_candidate)
-                    on_candidate({hand.name, cfg.name, obj, pose, view, r, g.pregrasp.q_mm, g.holds(), g.start.clear,
-                                  1000.0 * g.start.distance_m, g.start.approach_O.z(), g.quality.epsilon,
-                                  g.closed.contacts.size(), g.closed.contact_links.size(), w.pregrasp_collision_free,
-                                  w.force_closure, w.epsilon, w.contacts});
+                  if (on_candidate) {
+                    std::vector<Eigen::Vector3d> contact_points;
+                    for (const auto& gc : g.closed.contacts) contact_points.push_back(gc.p_O);
+                    std::size_t inferred = 0;
+                    double farthest_m = 0;
+                    for (double d : distance_to_observed_O(scene.model, contact_points)) {
+                      inferred += d > kObservedWithinM;
+                      farthest_m = std::max(farthest_m, d);
+                    }
+                    on_candidate({hand.name,
+                                  cfg.name,
+                                  obj,
+                                  pose,
+                                  view,
+                                  r,
+                                  g.pregrasp.q_mm,
+                                  g.holds(),
+                                  g.start.clear,
+                                  1000.0 * g.start.distance_m,
+                                  g.start.approach_O.z(),
+                                  g.quality.epsilon,
+                                  g.closed.contacts.size(),
+                                  g.closed.contact_links.size(),
+                                  w.pregrasp_collision_free,
+                                  w.force_closure,
+                                  w.epsilon,
+                                  w.contacts,
+                                  inferred,
+                                  1000.0 * farthest_m});
+                  }
                 }
                 ct.scenes_reachable += reachable;
                 if (!bp.pictures_dir.empty()) {

@@ -244,6 +244,15 @@ TEST(Benchmark, OnTheTruthTheGlassHoldsAndEveryCandidateIsJudged) {
   EXPECT_EQ(candidates[0].rank, 0u);
   EXPECT_EQ(candidates[0].q_mm, rows[0].q_mm);
   EXPECT_EQ(candidates[0].gt_force_closure, rows[0].gt_force_closure);
+  // Each candidate's contacts on inferred surface: those over 1 cm from every observed point
+  // of the perceived model (a glass seen from one side: the far side is inferred).
+  std::size_t inferred = 0;
+  for (const CandidateRow& c : candidates) {
+    EXPECT_LE(c.contacts_on_inferred, c.model_contacts);
+    EXPECT_EQ(c.contacts_on_inferred > 0, c.farthest_from_observed_mm > 10.0) << c.rank;
+    inferred += c.contacts_on_inferred;
+  }
+  EXPECT_GT(inferred, 0u) << "no candidate touches the glass's unseen side";
   const auto& ct = sum.candidates.at({"barrett", "closure:epsilon"});
   EXPECT_EQ(ct.scenes_reachable, 1);
   EXPECT_GE(ct.model_holds, ct.model_and_truth_hold);

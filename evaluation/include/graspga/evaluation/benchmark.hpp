@@ -83,6 +83,10 @@ struct CandidateRow {
   bool gt_pregrasp_collision_free = false, gt_force_closure = false;
   double gt_epsilon = 0;
   std::size_t gt_contacts = 0;
+  /// The closed grasp's contacts on the model farther than 1 cm from every observed point
+  /// (on inferred surface), and the farthest one's distance.
+  std::size_t contacts_on_inferred = 0;
+  double farthest_from_observed_mm = 0;
 };
 
 std::string csv_header(const BenchmarkRow*);

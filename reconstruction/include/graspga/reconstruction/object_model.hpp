@@ -126,6 +126,9 @@ ObjectModel build_target_model(const Perceived& perceived, int id, const Reconst
 /// model point, metres (infinity when nothing was observed). A contact farther than about
 /// the point spacing from every observed point lies on inferred surface.
 std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
+/// A contact farther than this from every observed point lies on inferred surface (what
+/// grasps.json's contacts_on_inferred and evaluate's candidates.csv count), metres.
+inline constexpr double kObservedWithinM = 0.01;
 
 /// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);
