@@ -123,13 +123,7 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
   const std::string in = world ? "_world" : "_camera";
   std::vector<Eigen::Vector3d> contact_points;
   for (const auto& gc : c.closed.contacts) contact_points.push_back(gc.p_O);
-  const std::vector<double> to_seen = distance_to_observed_O(model, contact_points);
-  int on_inferred = 0;
-  double farthest = 0;
-  for (double d : to_seen) {
-    on_inferred += d > kObservedWithinM;
-    farthest = std::max(farthest, d);
-  }
+  const ObservedSupport seen = observed_support(model, contact_points);
   const Pregrasp& p = c.pregrasp;
   json dofs = json::object(), joints = json::object(), cdofs = json::object(), cjoints = json::object(),
        sdofs = json::object();
@@ -183,9 +177,9 @@ json grasp_json(const HandModel& hand, const ObjectModel& model, const PlannedGr
               {"epsilon", c.quality.epsilon},
               {"volume", c.quality.volume},
               {"friction", friction},
-              {"contacts_on_observed", static_cast<int>(to_seen.size()) - on_inferred},
-              {"contacts_on_inferred", on_inferred},
-              {"farthest_contact_from_observed_m", to_seen.empty() ? json(nullptr) : json(farthest)}}}};
+              {"contacts_on_observed", seen.on_observed},
+              {"contacts_on_inferred", seen.on_inferred},
+              {"farthest_contact_from_observed_m", contact_points.empty() ? json(nullptr) : json(seen.farthest_m)}}}};
   if (X_WF && !world) {  // several views with their poses: the same poses in their world too
     g["pose_world"] = pose_json(*X_WF * X_out_O * p.X_OB);
     g["execution"]["start_pose_world"] = pose_json(*X_WF * X_out_O * c.start.X_OB);

@@ -361,12 +361,7 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
                   if (on_candidate) {
                     std::vector<Eigen::Vector3d> contact_points;
                     for (const auto& gc : g.closed.contacts) contact_points.push_back(gc.p_O);
-                    std::size_t inferred = 0;
-                    double farthest_m = 0;
-                    for (double d : distance_to_observed_O(scene.model, contact_points)) {
-                      inferred += d > kObservedWithinM;
-                      farthest_m = std::max(farthest_m, d);
-                    }
+                    const ObservedSupport seen = observed_support(scene.model, contact_points);
                     on_candidate({hand.name,
                                   cfg.name,
                                   obj,
@@ -385,8 +380,8 @@ BenchmarkSummary run_benchmark(const BenchmarkParams& bp, const std::vector<Benc
                                   w.force_closure,
                                   w.epsilon,
                                   w.contacts,
-                                  inferred,
-                                  1000.0 * farthest_m});
+                                  static_cast<std::size_t>(seen.on_inferred),
+                                  1000.0 * seen.farthest_m});
                   }
                 }
                 ct.scenes_reachable += reachable;

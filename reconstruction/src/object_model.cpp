@@ -648,6 +648,15 @@ std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::
   return out;
 }
 
+ObservedSupport observed_support(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O) {
+  ObservedSupport out;
+  for (double d : distance_to_observed_O(model, p_O)) {
+    (d > kObservedWithinM ? out.on_inferred : out.on_observed) += 1;
+    out.farthest_m = std::max(out.farthest_m, d);
+  }
+  return out;
+}
+
 MeshMethod parse_mesh_method(const std::string& s) {
   if (s == "hull") return MeshMethod::kConvexHull;
   if (s == "poisson") return MeshMethod::kPoisson;

@@ -249,7 +249,7 @@ TEST(Benchmark, OnTheTruthTheGlassHoldsAndEveryCandidateIsJudged) {
   std::size_t inferred = 0;
   for (const CandidateRow& c : candidates) {
     EXPECT_LE(c.contacts_on_inferred, c.model_contacts);
-    EXPECT_EQ(c.contacts_on_inferred > 0, c.farthest_from_observed_mm > 10.0) << c.rank;
+    EXPECT_EQ(c.contacts_on_inferred > 0, c.farthest_from_observed_mm > 1000.0 * kObservedWithinM) << c.rank;
     inferred += c.contacts_on_inferred;
   }
   EXPECT_GT(inferred, 0u) << "no candidate touches the glass's unseen side";

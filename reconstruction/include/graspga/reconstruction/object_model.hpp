@@ -126,9 +126,16 @@ ObjectModel build_target_model(const Perceived& perceived, int id, const Reconst
 /// model point, metres (infinity when nothing was observed). A contact farther than about
 /// the point spacing from every observed point lies on inferred surface.
 std::vector<double> distance_to_observed_O(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
-/// A contact farther than this from every observed point lies on inferred surface (what
-/// grasps.json's contacts_on_inferred and evaluate's candidates.csv count), metres.
+/// A contact farther than this from every observed point lies on inferred surface, metres.
 inline constexpr double kObservedWithinM = 0.01;
+/// How many of the points given in O (a grasp's contacts) lie on observed and on inferred
+/// surface (kObservedWithinM), and the farthest one's distance to the observed points
+/// (0 when none is given): what grasps.json and evaluate's candidates.csv report.
+struct ObservedSupport {
+  int on_observed = 0, on_inferred = 0;
+  double farthest_m = 0;
+};
+ObservedSupport observed_support(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
 
 /// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);
