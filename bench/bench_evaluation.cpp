@@ -181,6 +181,24 @@ void epsilon_upper_bound(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(graspga::epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 0.05));
 }
 
+/// The hull-free proof that a grasp is not in force closure (what spares the refinement the
+/// hulls of steps that cannot hold): `range(0)` contacts on a cap of the sphere, all pushing
+/// down (mu 1: no closure); `proven` says whether it found the proof. Beside it the hull it
+/// spares (wrench_quality_of_the_same).
+void origin_outside(benchmark::State& state) {
+  std::vector<GraspContact> c = sphere_contacts(8 * static_cast<int>(state.range(0)));
+  c.resize(static_cast<std::size_t>(state.range(0)));  // a cap of the sphere: z above 0.75
+  bool proven = false;
+  for (auto _ : state) benchmark::DoNotOptimize(proven = origin_outside_wrench_space(c, Eigen::Vector3d::Zero(), 0.05));
+  state.counters["proven"] = proven;
+}
+
+void wrench_quality_of_the_same(benchmark::State& state) {
+  std::vector<GraspContact> c = sphere_contacts(8 * static_cast<int>(state.range(0)));
+  c.resize(static_cast<std::size_t>(state.range(0)));  // a cap of the sphere: z above 0.75
+  for (auto _ : state) benchmark::DoNotOptimize(wrench_quality(c, Eigen::Vector3d::Zero(), 0.05, {}, false));
+}
+
 /// Executing a grasp (the refinement's and the escalation's unit of work): the Barrett's
 /// guarded approach from a clear standoff (20 mm back), then closing, on the pipeline's
 /// glass. The pregrasps are the first 256 of the `near` candidates whose standoff is clear.
@@ -231,6 +249,8 @@ BENCHMARK_CAPTURE(evaluate_closure, barrett_near, std::string("barrett"), true)-
 BENCHMARK(potential_epsilon)->Arg(4)->Arg(8)->Arg(19);
 BENCHMARK(grasp_wrench_quality)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(epsilon_upper_bound)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(origin_outside)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(wrench_quality_of_the_same)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(evaluate, human_near, std::string("human"), true)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, human_uniform, std::string("human"), false)->Arg(5000);
 BENCHMARK_CAPTURE(evaluate, parallel_near, std::string("parallel"), true)->Arg(5000);

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <tuple>
 
+#include "graspga/core/random.hpp"
 #include "graspga/planner/grasp/execution.hpp"
 #include "graspga/planner/hand/kinematics.hpp"
 #include "graspga/planner/plan/planner.hpp"
@@ -400,6 +402,52 @@ TEST(WrenchQuality, UpperBoundIsNeverBelowTheHullsEpsilonAndProvesNoClosure) {
   EXPECT_EQ(epsilon_upper_bound({}, Eigen::Vector3d::Zero(), 1.0), -1.0);
   // Two antipodal contacts: no torque about their axis, so the bound is (at most) 0.
   EXPECT_LE(epsilon_upper_bound(on_sphere({{1, 0, 0}, {-1, 0, 0}}), Eigen::Vector3d::Zero(), 1.0), 1e-9);
+}
+
+TEST(WrenchQuality, OriginOutsideIsOnlyEverSaidOfGraspsWithoutClosure) {
+  // Random grasps of 2 to 10 contacts on a sphere, many on one side (no closure, some of
+  // them hard for the bound), with qhull as the truth: a proof is never wrong, and most
+  // grasps without closure get one.
+  Rng rng(11);
+  PolarNormal N;
+  int open = 0, proven = 0, proven_where_bound_not = 0, bound_not = 0, closures = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    std::vector<Eigen::Vector3d> dirs;
+    const int n = 2 + trial % 9;
+    const double lean = (trial % 4) * 0.8;  // 0: all round, 2.4: nearly one hemisphere
+    for (int i = 0; i < n; ++i) dirs.emplace_back(N(rng) + lean, N(rng), N(rng));
+    const auto c = on_sphere(dirs);
+    WrenchQualityParams p;
+    p.friction = trial % 2 ? 1.0 : 0.5;
+    const WrenchQuality q = wrench_quality(c, Eigen::Vector3d::Zero(), 1.0, p);
+    const bool outside = origin_outside_wrench_space(c, Eigen::Vector3d::Zero(), 1.0, p);
+    if (q.force_closure) {
+      ++closures;
+      EXPECT_FALSE(outside) << "trial " << trial << ": a grasp in closure (epsilon " << q.epsilon << ") said open";
+      continue;
+    }
+    ++open;
+    proven += outside;
+    if (epsilon_upper_bound(c, Eigen::Vector3d::Zero(), 1.0, p) > 0) {
+      ++bound_not;
+      proven_where_bound_not += outside;
+    }
+  }
+  ASSERT_GT(closures, 50);
+  ASSERT_GT(open, 100);
+  EXPECT_GT(proven, 0.8 * open) << "grasps without closure proven open";
+  std::printf("open %d, proven %d; the bound left %d open, of them proven %d\n", open, proven, bound_not,
+              proven_where_bound_not);
+  // The origin on the boundary or inside is never "outside".
+  WrenchQualityParams frictionless;
+  frictionless.friction = 0;
+  EXPECT_FALSE(
+      origin_outside_wrench_space(on_sphere({{1, 0, 0}, {-1, 0, 0}}), Eigen::Vector3d::Zero(), 1.0, frictionless));
+  EXPECT_FALSE(origin_outside_wrench_space(on_sphere({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}),
+                                           Eigen::Vector3d::Zero(), 1.0));
+  EXPECT_TRUE(origin_outside_wrench_space(on_sphere({{1, 0, 0.2}, {1, 0.3, 0}, {1, -0.3, 0}, {1, 0, -0.2}}),
+                                          Eigen::Vector3d::Zero(), 1.0));
+  EXPECT_FALSE(origin_outside_wrench_space({}, Eigen::Vector3d::Zero(), 1.0));
 }
 
 TEST(WrenchQuality, WeakestDirectionGivesEpsilonAndAsAHintOnlyLowersTheBound) {

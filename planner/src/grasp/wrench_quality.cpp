@@ -7,6 +7,7 @@ extern "C" {
 }
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -100,6 +101,85 @@ double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eige
   for (std::size_t s = 0; s < std::min<std::size_t>(3, starts.size()); ++s)
     if (descend(starts[s].second)) break;
   return best;
+}
+
+bool origin_outside_wrench_space(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre,
+                                 double radius, const WrenchQualityParams& p, int max_iterations) {
+  const std::vector<double> flat = cone_wrenches(contacts, centre, radius, p);
+  const Eigen::Index m = static_cast<Eigen::Index>(flat.size() / 6);
+  if (m == 0) return false;
+  const Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> W(flat.data(), 6, m);
+  const double scale2 = W.colwise().squaredNorm().maxCoeff();
+  if (!(scale2 > 0) || !std::isfinite(scale2)) return false;
+  // A dot product of 6 terms is within about 6 ulp of |w| |x|: the proof asks for far more.
+  const double rel = 1e-10 * std::sqrt(scale2);
+  // Wolfe's minimum-norm-point algorithm (Wolfe 1976): x is the nearest point to the origin
+  // of the hull of a "corral" of at most 7 wrenches, with convex weights; each major step
+  // adds the wrench most opposed to x, each minor step moves x to the nearest point of the
+  // corral's affine hull, or as far towards it as the weights stay convex, dropping a wrench.
+  // Only the final check matters for the answer: a wrong step can cost a proof, never give a
+  // false one.
+  std::vector<Eigen::Index> corral;
+  std::vector<double> weight;
+  Eigen::Index first = 0;
+  W.colwise().squaredNorm().minCoeff(&first);
+  corral.push_back(first);
+  weight.push_back(1.0);
+  Vector6d x = W.col(first);
+  for (int it = 0; it < max_iterations; ++it) {
+    const double xx = x.squaredNorm();
+    if (xx < 1e-24 * scale2) return false;  // at the origin: inside or on the boundary
+    Eigen::Index s = 0;
+    const double lowest = (x.transpose() * W).minCoeff(&s);
+    if (lowest > rel * std::sqrt(xx)) return true;    // every wrench on x's positive side
+    if (xx - lowest <= 1e-14 * scale2) return false;  // x is the nearest point, and it is not a proof
+    if (std::find(corral.begin(), corral.end(), s) != corral.end() || corral.size() >= 7) return false;
+    corral.push_back(s);
+    weight.push_back(0.0);
+    for (int minor = 0; minor < 8; ++minor) {
+      // The nearest point of the corral's affine hull: min |P a|^2 subject to sum(a) = 1.
+      const Eigen::Index k = static_cast<Eigen::Index>(corral.size());
+      Eigen::MatrixXd P(6, k);
+      for (Eigen::Index j = 0; j < k; ++j) P.col(j) = W.col(corral[static_cast<std::size_t>(j)]);
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k + 1, k + 1);
+      A.topLeftCorner(k, k) = P.transpose() * P;
+      A.block(0, k, k, 1).setOnes();
+      A.block(k, 0, 1, k).setOnes();
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(k + 1);
+      rhs[k] = 1.0;
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+      if (!lu.isInvertible()) return false;  // affinely dependent corral: give up to the hull
+      const Eigen::VectorXd alpha = lu.solve(rhs).head(k);
+      if (!alpha.allFinite()) return false;
+      if ((alpha.array() > 1e-15).all()) {  // inside the corral's hull: the new x
+        for (Eigen::Index j = 0; j < k; ++j) weight[static_cast<std::size_t>(j)] = alpha[j];
+        break;
+      }
+      // Towards it until a weight reaches 0; that wrench leaves the corral.
+      double theta = 1.0;
+      for (Eigen::Index j = 0; j < k; ++j) {
+        const double w = weight[static_cast<std::size_t>(j)];
+        if (alpha[j] <= 1e-15 && w - alpha[j] > 0) theta = std::min(theta, w / (w - alpha[j]));
+      }
+      std::vector<Eigen::Index> kept;
+      std::vector<double> kept_weight;
+      for (Eigen::Index j = 0; j < k; ++j) {
+        const double w = (1 - theta) * weight[static_cast<std::size_t>(j)] + theta * alpha[j];
+        if (w > 1e-15) {
+          kept.push_back(corral[static_cast<std::size_t>(j)]);
+          kept_weight.push_back(w);
+        }
+      }
+      if (kept.empty()) return false;
+      corral = std::move(kept);
+      weight = std::move(kept_weight);
+    }
+    double total = 0;
+    for (double w : weight) total += w;
+    x.setZero();
+    for (std::size_t j = 0; j < corral.size(); ++j) x += (weight[j] / total) * W.col(corral[j]);
+  }
+  return false;
 }
 
 namespace {

@@ -61,15 +61,17 @@ void build_wrench_hull(const Evaluator& ev, const WrenchQualityParams& wrench, P
 }
 
 /// The executed grasp's score, given its closure bound: FCL on the closed hand, and its
-/// wrench space. The hull is built only for a closed hand that is collision-free and whose
-/// bound leaves force closure possible: the others do not hold whatever their epsilon, which
-/// is all that the ranking and the refinement need (the grasps reported get their hull at
-/// the end).
+/// wrench space. The hull is built only for a closed hand that is collision-free, whose
+/// bound leaves force closure possible and whose wrenches are not proven to leave the origin
+/// outside (origin_outside_wrench_space: half of the hulls of an escalating plan are of such
+/// grasps): the others do not hold whatever their epsilon, which is all that the ranking and
+/// the refinement need (the grasps reported get their hull at the end).
 void score_grasp(const Evaluator& ev, const CollisionChecker& fcl, const WrenchQualityParams& wrench, double bound,
                  PlannedGrasp& g) {
   g.closed_collision_free = !fcl.check(g.closed.state).any();
   g.closure_bound = bound;
-  if (g.closed_collision_free && g.closure_bound > 0) {
+  if (g.closed_collision_free && g.closure_bound > 0 &&
+      !origin_outside_wrench_space(g.closed.contacts, ev.object().centre_O, torque_radius(ev), wrench)) {
     build_wrench_hull(ev, wrench, g, false);
   } else {
     g.quality = WrenchQuality{};

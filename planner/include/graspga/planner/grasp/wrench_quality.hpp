@@ -64,4 +64,15 @@ double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eige
                            double stop_at = -std::numeric_limits<double>::infinity(),
                            const Eigen::Matrix<double, 6, 1>* hint = nullptr);
 
+/// Whether the origin certainly lies outside the grasp wrench space (so the grasp is not in
+/// force closure), without the hull: Wolfe's minimum-norm-point algorithm (Wolfe 1976) on the
+/// wrenches looks for a direction x with w_i . x > 0 for every wrench w_i, which proves that
+/// no convex combination of them is 0. True only with that proof (checked on every wrench,
+/// with a margin far above rounding), so a true answer agrees with wrench_quality's
+/// force_closure == false; false means "not proven" (the origin inside, on the boundary, too
+/// near it, or not reached in `max_iterations` major steps). Tens of microseconds, against
+/// 2-20 ms for the hull.
+bool origin_outside_wrench_space(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
+                                 double radius_m, const WrenchQualityParams& params = {}, int max_iterations = 200);
+
 }  // namespace graspga
