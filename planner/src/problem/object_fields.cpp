@@ -58,9 +58,11 @@ void dt1d(const float* f, const std::int32_t* label, int n, float* d, std::int32
 void edt3d(const GridSpec& g, std::vector<float>& f, std::vector<std::int32_t>& label, int threads) {
   for (int axis = 0; axis < 3; ++axis) {
     const int n = g.dims[axis];
-    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    // The lines along `axis` are independent: those of each plane ib on any worker, with
-    // that worker's buffers (each line is computed alone: the same field for any split).
+    // The lines along `axis` are independent: those of each plane b on any worker, with
+    // that worker's buffers (each line is computed alone: the same field for any split or
+    // order). Within a plane the lines go along a; x (contiguous in memory) is never b, so
+    // that neighbouring lines share cache lines: planes of z for the lines along x and y.
+    const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;
     struct Buffers {
       std::vector<int> v;
       std::vector<float> z, fin, dout;
@@ -359,10 +361,13 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
   spec_ = GridSpec::around(lo, hi, margin, h);
   // Surface samples at about h / 2 (a barycentric lattice on each triangle), labelled with
   // their triangle; each cell seeded with the sample nearest its centre.
+  // While seeding, f holds the seed's squared distance to its cell's centre (infinite in
+  // cells without one); then 0 at the seeds, as the transform wants. The transform carries
+  // the seeds' triangles themselves as its labels: each cell gets the triangle of its
+  // nearest seed cell.
   const float spacing = 0.5f * h;
   std::vector<float> f(spec_.size(), kInf);
-  std::vector<std::int32_t> seed(spec_.size(), -1);
-  std::vector<Eigen::Vector3f> seed_p(spec_.size());
+  cell_tri_.assign(spec_.size(), -1);
   for (std::size_t t = 0; t < tri_.size(); ++t) {
     const Tri& T = tri_[t];
     const float edge = std::max({(T.b - T.a).norm(), (T.c - T.b).norm(), (T.a - T.c).norm()});
@@ -372,20 +377,16 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
         const Eigen::Vector3f q = T.a + (T.b - T.a) * (float(i) / n) + (T.c - T.a) * (float(j) / n);
         const Eigen::Vector3i c = spec_.cell_of(q);
         const std::size_t k = spec_.linear(c);
-        if (seed[k] < 0 || (q - spec_.centre(c)).squaredNorm() < (seed_p[k] - spec_.centre(c)).squaredNorm()) {
-          seed[k] = static_cast<std::int32_t>(t);
-          seed_p[k] = q;
-          f[k] = 0;
+        const float d2 = (q - spec_.centre(c)).squaredNorm();
+        if (cell_tri_[k] < 0 || d2 < f[k]) {
+          cell_tri_[k] = static_cast<std::int32_t>(t);
+          f[k] = d2;
         }
       }
   }
-  // The seeds' positions, by cell, to measure each centre's distance after the transform.
-  std::vector<std::int32_t> label(spec_.size(), -1);
   for (std::size_t k = 0; k < spec_.size(); ++k)
-    if (seed[k] >= 0) label[k] = static_cast<std::int32_t>(k);
-  edt3d(spec_, f, label, threads);
-  cell_tri_.resize(spec_.size());
-  for (std::size_t k = 0; k < spec_.size(); ++k) cell_tri_[k] = seed[static_cast<std::size_t>(label[k])];
+    if (cell_tri_[k] >= 0) f[k] = 0;
+  edt3d(spec_, f, cell_tri_, threads);
 
   // Triangles bucketed by their boxes, for gathering the candidates of band cells.
   const float bucket = 4 * h;
@@ -426,12 +427,14 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
   // The cells in contiguous parts, one per worker: each part's candidates are its own,
   // concatenated in cell order afterwards (the same field as one pass over the cells).
   auto near_surface = [&](std::size_t k) { return std::sqrt(f[k]) * h <= band + 2 * h; };
+  // Each cell's candidate count goes to cand_start_[k + 1] (the parts' cells are disjoint),
+  // made offsets afterwards.
+  cand_start_.assign(spec_.size() + 1, 0);
   struct Part {
-    std::vector<std::int32_t> count, cand;
+    std::vector<std::int32_t> cand;
     std::vector<float> cand_d;
   };
   auto band_cells = [&](std::size_t k0, std::size_t k1, Part& out) {
-    out.count.assign(k1 - k0, 0);
     std::vector<std::int32_t> stamp(tri_.size(), -1);
     std::vector<std::pair<float, std::int32_t>> found;
     for (std::size_t k = k0; k < k1; ++k) {
@@ -472,7 +475,7 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
         if (d > best + slack + 1e-6f) break;
         out.cand.push_back(t);
         out.cand_d.push_back(d);
-        ++out.count[k - k0];
+        ++cand_start_[k + 1];
       }
     }
   };
@@ -490,10 +493,7 @@ SurfaceClosestPoint::SurfaceClosestPoint(const TriangleMesh& mesh, float margin,
   }
   std::vector<Part> part(parts);
   parallel_for(parts, threads, [&](std::size_t i, std::size_t) { band_cells(split[i], split[i + 1], part[i]); });
-  cand_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < parts; ++i)
-    for (std::size_t k = split[i]; k < split[i + 1]; ++k)
-      cand_start_[k + 1] = cand_start_[k] + part[i].count[k - split[i]];
+  for (std::size_t k = 0; k < cells; ++k) cand_start_[k + 1] += cand_start_[k];
   cand_.reserve(static_cast<std::size_t>(cand_start_.back()));
   cand_d_.reserve(cand_.capacity());
   for (const Part& p : part) {
