@@ -575,6 +575,7 @@ int run_plan(PlanOptions& o) {
   PerceptionOptions po = o.perception;
   po.finalize();
   po.fusion.threads = o.params.search.threads;  // --threads bounds the fusion's workers too
+  po.seg.threads = o.params.search.threads;     // and the labelling's
   const std::string hand_path = find_hand(o.hand);
   HandModel hand = load_hand(hand_path);  // a bad hand fails before any work
   // The output folder too: writable, and nothing there that graspga did not write.

@@ -20,6 +20,7 @@
 #include <unordered_map>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/parallel.hpp"
 #include "pcl_bridge.hpp"
 
 namespace graspga {
@@ -607,19 +608,23 @@ void label_input(const Cloud& input, Scene& scene, const SegmentationParams& par
   hi += pad;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(all);
-  std::vector<int> idx(1);
-  std::vector<float> d2(1);
-  for (std::size_t i = 0; i < input.size(); ++i) {
-    const Eigen::Vector3f& p = input.points[i];
-    if (!is_finite(p)) continue;
-    const float h = plane.signed_distance(p);
-    if (h > object_floor && (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all() &&
-        tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, idx, d2) == 1 && d2[0] <= r * r) {
-      scene.labels[i] = owner[static_cast<std::size_t>(idx[0])];
-      continue;
+  // Each point on its own (the tree's queries are const): blocks of rows on any worker.
+  constexpr std::size_t kBlock = 4096;
+  parallel_for((input.size() + kBlock - 1) / kBlock, params.threads, [&](std::size_t b, std::size_t) {
+    std::vector<int> idx(1);
+    std::vector<float> d2(1);
+    for (std::size_t i = b * kBlock; i < std::min(input.size(), (b + 1) * kBlock); ++i) {
+      const Eigen::Vector3f& p = input.points[i];
+      if (!is_finite(p)) continue;
+      const float h = plane.signed_distance(p);
+      if (h > object_floor && (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all() &&
+          tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, idx, d2) == 1 && d2[0] <= r * r) {
+        scene.labels[i] = owner[static_cast<std::size_t>(idx[0])];
+        continue;
+      }
+      if (std::abs(h) <= table_band && inside_table(p)) scene.labels[i] = 1;
     }
-    if (std::abs(h) <= table_band && inside_table(p)) scene.labels[i] = 1;
-  }
+  });
   for (auto& obj : scene.objects) obj.input_point_count = 0;
   for (auto l : scene.labels)
     if (l >= 2) ++scene.objects[l - 2].input_point_count;

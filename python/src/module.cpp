@@ -95,6 +95,7 @@ class PlannerCore {
     if (!rgb_path.empty()) po.input.rgb_path = rgb_path;
     if (depth_scale) po.input.depth_units_per_m = *depth_scale;
     po.finalize();
+    po.seg.threads = o_.params.search.threads;  // the planner's threads bound the labelling's
     return po;
   }
 
@@ -111,6 +112,7 @@ class PlannerCore {
     if (depth_scale) po.input.depth_units_per_m = *depth_scale;
     po.finalize();
     po.fusion.threads = o_.params.search.threads;  // the planner's threads bound the fusion's
+    po.seg.threads = o_.params.search.threads;     // and the labelling's
     return po;
   }
 

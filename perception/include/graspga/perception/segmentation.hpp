@@ -100,6 +100,9 @@ struct SegmentationParams {
   /// them), in the input's frame. They stand for an organized input's image border: an
   /// object reaching them is `cut` by `image_border`.
   std::vector<Eigen::Vector3f> edge_points_C;
+  /// Workers that label the input's points (0: all cores); the labels do not depend on it.
+  /// One by default: a caller that runs scenes side by side (evaluate) keeps its cores.
+  int threads = 1;
 };
 
 /// A plane n . p + d = 0 with unit normal n pointing up, to the side the objects stand on
