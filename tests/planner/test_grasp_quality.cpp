@@ -708,8 +708,9 @@ TEST(Refinement, HalvingTheEscalationKeepsItsBestClimbsWholeAndIsThreadSafe) {
   EXPECT_LT(same_rank, halved.grasps.size());
   // Never worse than where the escalation started.
   EXPECT_GE(halved.grasps[0].holds(), base.refined.grasps[0].holds());
-  if (base.refined.grasps[0].holds())
+  if (base.refined.grasps[0].holds()) {
     EXPECT_GE(halved.grasps[0].quality.epsilon, base.refined.grasps[0].quality.epsilon);
+  }
 }
 
 TEST(Refinement, EscalationStopsOnceItsAimIsReachedAndRoundsChangeNothingElse) {
