@@ -70,8 +70,8 @@ double epsilon_upper_bound(const std::vector<GraspContact>& contacts, const Eige
 /// no convex combination of them is 0. True only with that proof (checked on every wrench,
 /// with a margin far above rounding), so a true answer agrees with wrench_quality's
 /// force_closure == false; false means "not proven" (the origin inside, on the boundary, too
-/// near it, or not reached in `max_iterations` major steps). Tens of microseconds, against
-/// 2-20 ms for the hull.
+/// near it, or not reached in `max_iterations` major steps). A few microseconds
+/// (bench_evaluation's origin_outside), against 1-40 ms for the hull.
 bool origin_outside_wrench_space(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& centre_O,
                                  double radius_m, const WrenchQualityParams& params = {}, int max_iterations = 200);
 
