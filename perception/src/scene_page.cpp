@@ -5,6 +5,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string_view>
 
 #include "scene_page_assets.hpp"
 
@@ -81,22 +82,28 @@ json matrix_column_major(const Eigen::Isometry3f& X) {
 
 /// `tmpl` with each marker (each present once) replaced by its text. The markers are found
 /// in the template alone, so a marker that appears inside an inserted text stays as it is.
-std::string fill(const std::string& tmpl, const std::vector<std::pair<std::string, std::string>>& parts) {
+/// The texts are not copied, and the page is allocated once: its 2.7 MB would otherwise be
+/// copied and grown a few times, each new block paid in page faults.
+std::string fill(std::string_view tmpl, const std::vector<std::pair<std::string_view, std::string_view>>& parts) {
   std::vector<std::pair<std::size_t, std::size_t>> at;  // (position in tmpl, index in parts)
+  std::size_t size = tmpl.size();
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const auto pos = tmpl.find(parts[k].first);
-    if (pos == std::string::npos) throw std::logic_error("scene page template lacks " + parts[k].first);
+    if (pos == std::string_view::npos)
+      throw std::logic_error("scene page template lacks " + std::string(parts[k].first));
     at.emplace_back(pos, k);
+    size += parts[k].second.size() - parts[k].first.size();
   }
   std::sort(at.begin(), at.end());
   std::string out;
+  out.reserve(size);
   std::size_t from = 0;
   for (const auto& [pos, k] : at) {
-    out.append(tmpl, from, pos - from);
-    out += parts[k].second;
+    out.append(tmpl.substr(from, pos - from));
+    out.append(parts[k].second);
     from = pos + parts[k].first.size();
   }
-  out.append(tmpl, from, std::string::npos);
+  out.append(tmpl.substr(from));
   return out;
 }
 
@@ -153,11 +160,12 @@ std::string render_scene_page(const ScenePage& page) {
     d["lines"].push_back(lines_json(l));
   }
   d["items_heading"] = page.items_heading;
-  d["selected_item"] = page.items.empty() ? -1 : std::clamp(page.selected_item, 0, static_cast<int>(page.items.size()) - 1);
+  d["selected_item"] =
+      page.items.empty() ? -1 : std::clamp(page.selected_item, 0, static_cast<int>(page.items.size()) - 1);
   d["items"] = json::array();
   for (const auto& item : page.items) {
-    json it = {{"label", item.label}, {"facts", facts_json(item.facts)}, {"meshes", json::array()},
-               {"lines", json::array()}};
+    json it = {
+        {"label", item.label}, {"facts", facts_json(item.facts)}, {"meshes", json::array()}, {"lines", json::array()}};
     for (const auto& m : item.meshes) {
       note_layer(m.layer);
       it["meshes"].push_back(mesh_json(m));
@@ -181,9 +189,9 @@ std::string render_scene_page(const ScenePage& page) {
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"&", "&amp;"}, {"<", "&lt;"}, {">", "&gt;"}})
     for (std::size_t at = title.find(from); at != std::string::npos; at = title.find(from, at + to.size()))
       title.replace(at, from.size(), to);
+  const std::string three = std::string(page_assets::kThreeJs) + "\n" + page_assets::kOrbitControlsJs;
   return fill(page_assets::kTemplateHtml, {{"@GRASPGA_TITLE@", title},
-                                           {"/*@GRASPGA_THREE@*/", std::string(page_assets::kThreeJs) + "\n" +
-                                                                       page_assets::kOrbitControlsJs},
+                                           {"/*@GRASPGA_THREE@*/", three},
                                            {"@GRASPGA_DATA@", data},
                                            {"/*@GRASPGA_APP@*/", page_assets::kAppJs}});
 }
