@@ -185,17 +185,21 @@ void epsilon_upper_bound(benchmark::State& state) {
 /// hulls of steps that cannot hold): `range(0)` contacts on a cap of the sphere, all pushing
 /// down (mu 1: no closure); `proven` says whether it found the proof. Beside it the hull it
 /// spares (wrench_quality_of_the_same).
+std::vector<GraspContact> cap_contacts(int n) {
+  std::vector<GraspContact> c = sphere_contacts(8 * n);
+  c.resize(static_cast<std::size_t>(n));  // the first eighth: z above 0.75
+  return c;
+}
+
 void origin_outside(benchmark::State& state) {
-  std::vector<GraspContact> c = sphere_contacts(8 * static_cast<int>(state.range(0)));
-  c.resize(static_cast<std::size_t>(state.range(0)));  // a cap of the sphere: z above 0.75
+  const std::vector<GraspContact> c = cap_contacts(static_cast<int>(state.range(0)));
   bool proven = false;
   for (auto _ : state) benchmark::DoNotOptimize(proven = origin_outside_wrench_space(c, Eigen::Vector3d::Zero(), 0.05));
   state.counters["proven"] = proven;
 }
 
 void wrench_quality_of_the_same(benchmark::State& state) {
-  std::vector<GraspContact> c = sphere_contacts(8 * static_cast<int>(state.range(0)));
-  c.resize(static_cast<std::size_t>(state.range(0)));  // a cap of the sphere: z above 0.75
+  const std::vector<GraspContact> c = cap_contacts(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(wrench_quality(c, Eigen::Vector3d::Zero(), 0.05, {}, false));
 }
 

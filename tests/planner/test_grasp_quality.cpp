@@ -106,6 +106,19 @@ double support_estimate(const std::vector<GraspContact>& contacts, double mu, in
   return best;
 }
 
+/// n contacts on the unit sphere in random directions (standard normal components, drawn x,
+/// y, z in that order) shifted by `lean` (towards one side: fewer grasps in closure).
+template <class Normal>
+std::vector<GraspContact> random_sphere_grasp(int n, const Eigen::Vector3d& lean, Normal&& normal) {
+  std::vector<Eigen::Vector3d> dirs;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d d;
+    for (int k = 0; k < 3; ++k) d[k] = normal();
+    dirs.push_back(d + lean);
+  }
+  return on_sphere(dirs);
+}
+
 TEST(WrenchQuality, FrictionlessTwoPointGraspHasNoClosure) {
   const auto c = on_sphere({{1, 0, 0}, {-1, 0, 0}});
   WrenchQualityParams p;
@@ -372,10 +385,7 @@ TEST(WrenchQuality, UpperBoundIsNeverBelowTheHullsEpsilonAndProvesNoClosure) {
   std::normal_distribution<double> N(0, 1);
   int closures = 0, proven = 0, open = 0, tight = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    std::vector<Eigen::Vector3d> dirs;
-    const int n = 2 + trial % 7;
-    for (int i = 0; i < n; ++i) dirs.emplace_back(N(rng), N(rng), N(rng) + (trial % 3 == 0 ? 2.5 : 0.0));
-    const auto c = on_sphere(dirs);
+    const auto c = random_sphere_grasp(2 + trial % 7, {0, 0, trial % 3 == 0 ? 2.5 : 0.0}, [&] { return N(rng); });
     WrenchQualityParams p;
     p.friction = trial % 2 ? 1.0 : 0.4;
     const WrenchQuality q = wrench_quality(c, Eigen::Vector3d::Zero(), 1.0, p);
@@ -412,11 +422,8 @@ TEST(WrenchQuality, OriginOutsideIsOnlyEverSaidOfGraspsWithoutClosure) {
   PolarNormal N;
   int open = 0, proven = 0, proven_where_bound_not = 0, bound_not = 0, closures = 0;
   for (int trial = 0; trial < 240; ++trial) {
-    std::vector<Eigen::Vector3d> dirs;
-    const int n = 2 + trial % 9;
-    const double lean = (trial % 4) * 0.8;  // 0: all round, 2.4: nearly one hemisphere
-    for (int i = 0; i < n; ++i) dirs.emplace_back(N(rng) + lean, N(rng), N(rng));
-    const auto c = on_sphere(dirs);
+    // Leaning 0 (all round) to 2.4 (nearly one hemisphere).
+    const auto c = random_sphere_grasp(2 + trial % 9, {(trial % 4) * 0.8, 0, 0}, [&] { return N(rng); });
     WrenchQualityParams p;
     p.friction = trial % 2 ? 1.0 : 0.5;
     const WrenchQuality q = wrench_quality(c, Eigen::Vector3d::Zero(), 1.0, p);

@@ -23,13 +23,19 @@ std::vector<double> cone_wrenches(const std::vector<GraspContact>& contacts, con
                                   double radius, const WrenchQualityParams& p) {
   std::vector<double> w;
   w.reserve(contacts.size() * static_cast<std::size_t>(p.cone_edges) * 6);
+  // The edges' angles are the same for every contact (the bound, the proof and the hull
+  // each build these wrenches, the bound for every step of a climb).
+  std::vector<std::pair<double, double>> edge(static_cast<std::size_t>(std::max(p.cone_edges, 0)));
+  for (int k = 0; k < p.cone_edges; ++k) {
+    const double a = 2 * M_PI * k / p.cone_edges;
+    edge[static_cast<std::size_t>(k)] = {std::cos(a), std::sin(a)};
+  }
   for (const auto& c : contacts) {
     const Eigen::Vector3d n = -c.n_O.normalized();  // the force pushes into the object
     Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     const Eigen::Vector3d r = c.p_O - centre;
-    for (int k = 0; k < p.cone_edges; ++k) {
-      const double a = 2 * M_PI * k / p.cone_edges;
-      const Eigen::Vector3d f = n + p.friction * (std::cos(a) * t1 + std::sin(a) * t2);
+    for (const auto& [cos_a, sin_a] : edge) {
+      const Eigen::Vector3d f = n + p.friction * (cos_a * t1 + sin_a * t2);
       const Eigen::Vector3d tau = r.cross(f) / std::max(radius, 1e-9);
       for (int i = 0; i < 3; ++i) w.push_back(f[i]);
       for (int i = 0; i < 3; ++i) w.push_back(tau[i]);
@@ -119,12 +125,18 @@ bool origin_outside_wrench_space(const std::vector<GraspContact>& contacts, cons
   // corral's affine hull, or as far towards it as the weights stay convex, dropping a wrench.
   // Only the final check matters for the answer: a wrong step can cost a proof, never give a
   // false one.
-  std::vector<Eigen::Index> corral;
-  std::vector<double> weight;
+  // The corral (at most 7 wrenches: 7 points in general position span 6D) and its weights,
+  // in fixed-size storage: no allocation per step.
+  constexpr int kMaxCorral = 7;
+  using Corral = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxCorral>;
+  using Weights = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCorral, 1>;
+  using System = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxCorral + 1, kMaxCorral + 1>;
+  using SystemVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCorral + 1, 1>;
   Eigen::Index first = 0;
   W.colwise().squaredNorm().minCoeff(&first);
-  corral.push_back(first);
-  weight.push_back(1.0);
+  std::vector<Eigen::Index> corral{first};
+  corral.reserve(kMaxCorral);
+  Weights weight = Weights::Ones(1);
   Vector6d x = W.col(first);
   for (int it = 0; it < max_iterations; ++it) {
     const double xx = x.squaredNorm();
@@ -133,51 +145,48 @@ bool origin_outside_wrench_space(const std::vector<GraspContact>& contacts, cons
     const double lowest = (x.transpose() * W).minCoeff(&s);
     if (lowest > rel * std::sqrt(xx)) return true;    // every wrench on x's positive side
     if (xx - lowest <= 1e-14 * scale2) return false;  // x is the nearest point, and it is not a proof
-    if (std::find(corral.begin(), corral.end(), s) != corral.end() || corral.size() >= 7) return false;
+    if (std::find(corral.begin(), corral.end(), s) != corral.end() || corral.size() >= kMaxCorral) return false;
     corral.push_back(s);
-    weight.push_back(0.0);
-    for (int minor = 0; minor < 8; ++minor) {
+    weight.conservativeResize(weight.size() + 1);
+    weight[weight.size() - 1] = 0.0;
+    for (int minor = 0; minor < kMaxCorral + 1; ++minor) {
       // The nearest point of the corral's affine hull: min |P a|^2 subject to sum(a) = 1.
       const Eigen::Index k = static_cast<Eigen::Index>(corral.size());
-      Eigen::MatrixXd P(6, k);
+      Corral P(6, k);
       for (Eigen::Index j = 0; j < k; ++j) P.col(j) = W.col(corral[static_cast<std::size_t>(j)]);
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k + 1, k + 1);
+      System A = System::Zero(k + 1, k + 1);
       A.topLeftCorner(k, k) = P.transpose() * P;
       A.block(0, k, k, 1).setOnes();
       A.block(k, 0, 1, k).setOnes();
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(k + 1);
+      SystemVector rhs = SystemVector::Zero(k + 1);
       rhs[k] = 1.0;
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+      const Eigen::FullPivLU<System> lu(A);
       if (!lu.isInvertible()) return false;  // affinely dependent corral: give up to the hull
-      const Eigen::VectorXd alpha = lu.solve(rhs).head(k);
+      const Weights alpha = lu.solve(rhs).head(k);
       if (!alpha.allFinite()) return false;
       if ((alpha.array() > 1e-15).all()) {  // inside the corral's hull: the new x
-        for (Eigen::Index j = 0; j < k; ++j) weight[static_cast<std::size_t>(j)] = alpha[j];
+        weight = alpha;
         break;
       }
       // Towards it until a weight reaches 0; that wrench leaves the corral.
       double theta = 1.0;
-      for (Eigen::Index j = 0; j < k; ++j) {
-        const double w = weight[static_cast<std::size_t>(j)];
-        if (alpha[j] <= 1e-15 && w - alpha[j] > 0) theta = std::min(theta, w / (w - alpha[j]));
-      }
-      std::vector<Eigen::Index> kept;
-      std::vector<double> kept_weight;
-      for (Eigen::Index j = 0; j < k; ++j) {
-        const double w = (1 - theta) * weight[static_cast<std::size_t>(j)] + theta * alpha[j];
-        if (w > 1e-15) {
-          kept.push_back(corral[static_cast<std::size_t>(j)]);
-          kept_weight.push_back(w);
+      for (Eigen::Index j = 0; j < k; ++j)
+        if (alpha[j] <= 1e-15 && weight[j] - alpha[j] > 0) theta = std::min(theta, weight[j] / (weight[j] - alpha[j]));
+      const Weights moved = (1 - theta) * weight + theta * alpha;
+      Eigen::Index kept = 0;
+      for (Eigen::Index j = 0; j < k; ++j)
+        if (moved[j] > 1e-15) {
+          corral[static_cast<std::size_t>(kept)] = corral[static_cast<std::size_t>(j)];
+          weight[kept++] = moved[j];
         }
-      }
-      if (kept.empty()) return false;
-      corral = std::move(kept);
-      weight = std::move(kept_weight);
+      if (kept == 0) return false;
+      corral.resize(static_cast<std::size_t>(kept));
+      weight.conservativeResize(kept);
     }
-    double total = 0;
-    for (double w : weight) total += w;
+    const double total = weight.sum();
     x.setZero();
-    for (std::size_t j = 0; j < corral.size(); ++j) x += (weight[j] / total) * W.col(corral[j]);
+    for (std::size_t j = 0; j < corral.size(); ++j)
+      x += (weight[static_cast<Eigen::Index>(j)] / total) * W.col(corral[j]);
   }
   return false;
 }
