@@ -54,6 +54,7 @@ add_subdirectory(core)
 add_subdirectory(perception)
 add_subdirectory(reconstruction)
 add_subdirectory(planner)
+add_subdirectory(pipeline)
 add_subdirectory(evaluation)
 add_subdirectory(apps)
 

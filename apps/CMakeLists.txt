@@ -2,8 +2,8 @@
 # exit codes (exit_codes.hpp). No algorithm lives here. The commands are a static library so
 # that the fuzz harness of `--config` drives the real `plan` options.
 add_library(graspga_cli STATIC segment_command.cpp hands_command.cpp plan_command.cpp yaml_config.cpp
-            evaluate_command.cpp score_command.cpp view_page.cpp)
-target_link_libraries(graspga_cli PUBLIC graspga_evaluation graspga_planner graspga_reconstruction graspga_perception
+            evaluate_command.cpp score_command.cpp)
+target_link_libraries(graspga_cli PUBLIC graspga_evaluation graspga_pipeline
                       CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(graspga_cli PRIVATE GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -22,7 +22,7 @@ endif()
 target_compile_definitions(graspga PRIVATE GRASPGA_PYTHON_EXECUTABLE="${PYTHON_EXECUTABLE}")
 
 add_executable(graspga-make-scenes make_scenes.cpp)
-target_link_libraries(graspga-make-scenes PRIVATE graspga_evaluation CLI11::CLI11)
+target_link_libraries(graspga-make-scenes PRIVATE graspga_evaluation graspga_pipeline CLI11::CLI11)
 
 # `cmake --install build`: the programs, and the bundled hands where the installed programs look
 # (PREFIX/share/graspga/hands, beside bin/); the Python package: python/CMakeLists.txt.

@@ -1,6 +1,6 @@
 #include "hands_command.hpp"
 
-#include "exit_codes.hpp"
+#include "graspga/pipeline/exit_codes.hpp"
 
 #include <filesystem>
 #include <iomanip>

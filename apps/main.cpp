@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "graspga/core/error.hpp"
-#include "exit_codes.hpp"
+#include "graspga/pipeline/exit_codes.hpp"
 #include "evaluate_command.hpp"
 #include "hands_command.hpp"
 #include "plan_command.hpp"
@@ -68,9 +68,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "graspga: a grasp planner driven by vision. A depth image or a PCD/PLY cloud goes in; the table is\n"
       "removed, the object segmented and meshed; a genetic algorithm plans the pregrasp.\n"
-      "Units: metres and the camera optical frame at every interface.\n"
-      "Exit codes: 0 ok, 1 internal error, 2 bad usage, 3 bad input file, 4 empty cloud after filtering,\n"
-      "5 no table plane, 6 no object on the table, 7 cannot write output, 8 no collision-free pregrasp."};
+      "Units: metres and the camera optical frame at every interface.\n" +
+      exit_codes_help()};
   app.require_subcommand(1);
   app.set_version_flag("--version", "graspga 0.1.0");
   app::SegmentOptions seg;
@@ -100,7 +99,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return app::kExitUsage;
+    return kExitUsage;
   }
   try {
     if (app.got_subcommand("segment")) return app::run_segment(seg);
@@ -110,10 +109,10 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("score")) return app::run_score(score);
   } catch (const Error& e) {
     std::cerr << "graspga: error: " << e.what() << "\n";
-    return app::exit_code(e.kind());
+    return exit_code(e.kind());
   } catch (const std::exception& e) {
     std::cerr << "graspga: internal error: " << e.what() << "\n";
-    return app::kExitInternal;
+    return kExitInternal;
   }
   return 0;
 }

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "exit_codes.hpp"
+#include "graspga/pipeline/exit_codes.hpp"
 #include <filesystem>
 
 #include "graspga/core/error.hpp"
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
       for (int v = 0; v < views; ++v) one(scenegen::sample_object_names(), "mixed", v);
   } catch (const Error& e) {
     std::cerr << "graspga-make-scenes: " << e.what() << "\n";
-    return graspga::app::exit_code(e.kind());
+    return graspga::exit_code(e.kind());
   }
   return 0;
 }

@@ -1,26 +1,22 @@
 #pragma once
-// The library's params structs bound to the command line, and echoed to JSON, by their
-// visit() functions (graspga/planner/plan/params.hpp): one binding per struct, so that a
-// default, a range, a unit and a help text each live in one place. --config and
-// --print-config go through the command-line options (yaml_config.hpp).
+// The library's params structs bound to the command line by their visit() functions (the
+// protocol of graspga/core/params.hpp): one binding per struct, so that a default, a range, a
+// unit and a help text each live in one place. --config goes through the command-line
+// options (yaml_config.hpp), the --paper preset through the protocol (apply_cli_preset).
 #include <CLI/CLI.hpp>
-#include <map>
+#include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <type_traits>
 
-#include "graspga/planner/plan/params.hpp"
+#include "graspga/core/params.hpp"
 
 namespace graspga::app {
 
 /// A number as the CLI shows it (default stream formatting: 3, 0.05, 100000).
 template <class T>
 std::string show(const T& x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
+  return params_detail::show(x);
 }
 
 /// Adds one option per field: --NAME, lengths in millimetres, enums by name, each checked
@@ -59,6 +55,30 @@ class CliBinder {
         ->check(CLI::IsMember(names))
         ->default_str(enum_name(x));
   }
+  void text(const char* name, std::string& x, const std::string& help) {
+    if (skip_.count(name)) return;
+    CLI::Option* opt = cmd_.add_option(std::string("--") + name, x, help);
+    if (!x.empty()) opt->capture_default_str();
+  }
+  void texts(const char* name, std::vector<std::string>& x, const std::string& help) {
+    if (skip_.count(name)) return;
+    cmd_.add_option(std::string("--") + name, x, help)->delimiter(',');
+  }
+  void flag(const char* name, bool& x, const std::string& help, bool inverted = false) {
+    if (skip_.count(name)) return;
+    cmd_.add_flag((inverted ? "!--" : "--") + std::string(name), x, help);
+  }
+  template <class T>
+  void numbers(const char* name, std::vector<T>& x, const std::string& help, std::size_t count, T, T) {
+    if (skip_.count(name)) return;
+    // Ranges: checked with the other fields (PerceptionParams::finalize(), check_ranges()).
+    CLI::Option* opt = cmd_.add_option(std::string("--") + name, x, help)->delimiter(',');
+    if (count > 0) opt->expected(static_cast<int>(count));
+  }
+  void optional(const char* name, std::optional<double>& x, const std::string& help, double, double) {
+    if (skip_.count(name)) return;
+    cmd_.add_option_function<double>(std::string("--") + name, [&x](const double& v) { x = v; }, help);
+  }
   template <class S>
   void group(const char*, S& s) {
     visit(*this, s);
@@ -69,81 +89,12 @@ class CliBinder {
   std::set<std::string> skip_;
 };
 
-/// The fields as JSON, SI units in the names (standoff_m), nested by stage.
-class JsonEcho {
- public:
-  explicit JsonEcho(nlohmann::json& out) : out_(&out) {}
-  template <class T>
-  void value(const char* name, T& x, const std::string&, T, T) {
-    (*out_)[key(name)] = x;
-  }
-  void length(const char* name, double& x_m, const std::string&, double, double) { (*out_)[key(name) + "_m"] = x_m; }
-  template <class E>
-  void choice(const char* name, E& x, const std::string&) {
-    (*out_)[key(name)] = enum_name(x);
-  }
-  template <class S>
-  void group(const char* name, S& s) {
-    nlohmann::json* parent = out_;
-    out_ = &(*parent)[name];
-    visit(*this, s);
-    out_ = parent;
-  }
-
- private:
-  static std::string key(const char* name) {
-    std::string k = name;
-    for (char& c : k)
-      if (c == '-') c = '_';
-    return k;
-  }
-  nlohmann::json* out_;
-};
-
-template <class P>
-nlohmann::json to_json(const P& params) {
-  nlohmann::json j = nlohmann::json::object();
-  JsonEcho echo(j);
-  P fields = params;  // visit() walks mutable fields; the echo only reads them
-  visit(echo, fields);
-  return j;
-}
-
-/// Each field as the command line would give it: option name -> value text.
-class CliValues {
- public:
-  template <class T>
-  void value(const char* name, T& x, const std::string&, T, T) {
-    values[name] = show(x);
-  }
-  void length(const char* name, double& x_m, const std::string&, double, double) { values[name] = show(1000.0 * x_m); }
-  template <class E>
-  void choice(const char* name, E& x, const std::string&) {
-    values[name] = enum_name(x);
-  }
-  template <class S>
-  void group(const char*, S& s) {
-    visit(*this, s);
-  }
-  std::map<std::string, std::string> values;
-};
-
-/// A preset (e.g. PlannerParams::paper()) applied to a parsed command: every field where it
-/// differs from the defaults, unless the option was given (on the command line or in
-/// --config). The preset itself is the params struct's: nothing is repeated here.
-template <class P>
-void apply_preset(CLI::App& cmd, const P& preset) {
-  CliValues def, pre;
-  P defaults{}, fields = preset;
-  visit(def, defaults);
-  visit(pre, fields);
-  for (const auto& [name, value] : pre.values) {
-    if (def.values[name] == value) continue;
-    CLI::Option* opt = cmd.get_option("--" + name);
-    if (opt->count() > 0) continue;
-    opt->add_result(value);
-    opt->run_callback();
-  }
+/// The long names of the options of `cmd` given on its command line or in --config.
+inline std::set<std::string> given_options(const CLI::App& cmd) {
+  std::set<std::string> given;
+  for (const CLI::Option* opt : cmd.get_options())
+    if (opt->count() > 0 && !opt->get_lnames().empty()) given.insert(opt->get_lnames()[0]);
+  return given;
 }
 
 }  // namespace graspga::app

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "exit_codes.hpp"
+#include "graspga/pipeline/exit_codes.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/evaluation/scenegen.hpp"
 #include "graspga/perception/input.hpp"

@@ -1,57 +1,28 @@
 #include "yaml_config.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
+#include <set>
 #include <sstream>
 #include <vector>
 
 #include "graspga/core/error.hpp"
+#include "graspga/pipeline/params.hpp"
 
 namespace graspga::app {
 
 void apply_config_file(CLI::App& cmd, const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorKind::kBadInput, path + ": expected a YAML config file, found a directory");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(ErrorKind::kBadInput, path + ": config file not found or not readable");
-  } catch (const YAML::Exception& e) {
-    throw Error(ErrorKind::kUsage, path + ": malformed YAML: " + e.what());
-  }
-  if (root.IsNull()) return;
-  if (!root.IsMap()) throw Error(ErrorKind::kUsage, path + ": expected a map of option names to values");
-  try {
-    for (const auto& kv : root) {
-      if (!kv.first.IsScalar())
-        throw Error(ErrorKind::kUsage, path + ": an option name must be a plain word, found a list or a map");
-      const std::string name = kv.first.as<std::string>();
-      CLI::Option* opt = cmd.get_option_no_throw("--" + name);
-      if (!opt || name == "config" || name == "help")
-        throw Error(ErrorKind::kUsage,
-                    path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
-      if (opt->count() > 0) continue;  // the command line wins
-      if (kv.second.IsSequence()) {
-        for (const auto& v : kv.second) {
-          if (!v.IsScalar()) throw Error(ErrorKind::kUsage, path + ": '" + name + "' must be a list of plain values");
-          opt->add_result(v.as<std::string>());
-        }
-      } else if (kv.second.IsScalar()) {
-        opt->add_result(kv.second.as<std::string>());
-      } else {
-        throw Error(ErrorKind::kUsage, path + ": '" + name + "' must be a value or a list");
-      }
-      try {
-        opt->run_callback();
-      } catch (const CLI::Error& e) {
-        throw Error(ErrorKind::kUsage, path + ": '" + name + "': " + e.what());
-      }
+  for (const auto& [name, values] : read_config(path)) {  // the file's entries, checked
+    CLI::Option* opt = cmd.get_option_no_throw("--" + name);
+    if (!opt || name == "config" || name == "help")
+      throw Error(ErrorKind::kUsage,
+                  path + ": unknown option '" + name + "' (see graspga " + cmd.get_name() + " --help)");
+    if (opt->count() > 0) continue;  // the command line wins
+    for (const auto& v : values) opt->add_result(v);
+    try {
+      opt->run_callback();
+    } catch (const CLI::Error& e) {
+      throw Error(ErrorKind::kUsage, path + ": '" + name + "': " + e.what());
     }
-  } catch (const YAML::Exception& e) {  // a value yaml-cpp cannot convert (the checks above are first)
-    throw Error(ErrorKind::kUsage, path + ": malformed entry: " + e.what());
   }
 }
 
@@ -69,12 +40,12 @@ std::string yaml_quoted(const std::string& v) {
 
 }  // namespace
 
-std::string describe_options(const CLI::App& cmd) {
+std::string describe_options(const CLI::App& cmd, const std::set<std::string>& skip) {
   std::ostringstream out;
   for (const CLI::Option* opt : cmd.get_options()) {
     if (opt->get_lnames().empty()) continue;
     const std::string name = opt->get_lnames()[0];
-    if (name == "help" || name == "config" || name == "print-config") continue;
+    if (name == "help" || name == "config" || name == "print-config" || skip.count(name)) continue;
     std::vector<std::string> values;
     if (opt->count() > 0)
       values = opt->results();

@@ -14,7 +14,7 @@ endif()
 set(GRASPGA_PY_DIR ${CMAKE_BINARY_DIR}/python/graspga)
 # NO_EXTRAS: no LTO (the libraries are not built with it; linking stays quick on 2 cores).
 pybind11_add_module(_graspga MODULE NO_EXTRAS src/module.cpp)
-target_link_libraries(_graspga PRIVATE graspga_cli)
+target_link_libraries(_graspga PRIVATE graspga_pipeline)
 set_target_properties(_graspga PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRASPGA_PY_DIR})
 
 file(GLOB GRASPGA_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/graspga/*.py)

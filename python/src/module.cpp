@@ -1,27 +1,24 @@
 // graspga._graspga: the C++ side of `import graspga` (python/graspga/__init__.py is the
-// user-facing layer). Thin: options are parsed by the CLI's own option tables (the same
-// names, units, ranges and --config), the work is the library's, and results cross as the
-// grasps.json text the CLI writes. Every graspga::Error becomes the Python exception of its
-// kind; the GIL is released while a scene is perceived and planned.
+// user-facing layer). Thin: options are the pipeline's params, bound by their own protocol
+// (graspga/core/params.hpp: the same names, units, ranges and --config as the CLI's), the work
+// is the pipeline's, and results cross as the grasps.json text the CLI writes. Every
+// graspga::Error becomes the Python exception of its kind; the GIL is released while a scene
+// is perceived and planned.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
-#include "../../apps/exit_codes.hpp"
-#include "../../apps/plan_command.hpp"
-#include "../../apps/segment_command.hpp"
-#include "../../apps/yaml_config.hpp"
 #include "graspga/core/atomic_file.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/core/output_folder.hpp"
@@ -29,11 +26,14 @@
 #include "graspga/perception/input.hpp"
 #include "graspga/perception/io.hpp"
 #include "graspga/perception/perceive.hpp"
+#include "graspga/pipeline/exit_codes.hpp"
+#include "graspga/pipeline/outputs.hpp"
+#include "graspga/pipeline/params.hpp"
+#include "graspga/pipeline/pipeline.hpp"
 #include "graspga/planner/hand/hand_model.hpp"
 
 namespace py = pybind11;
 using namespace graspga;
-using namespace graspga::app;
 
 namespace {
 
@@ -46,98 +46,61 @@ struct ErrorTypes {
 };
 ErrorTypes g_errors;
 
-/// A CLI11 parse error (an unknown option, a value out of range) as the CLI reports it.
-[[noreturn]] void throw_usage(const CLI::Error& e) { throw Error(ErrorKind::kUsage, e.what()); }
-
 // --- options --------------------------------------------------------------------------------
 
-/// CLI11 wants the arguments of App::parse(vector) in reverse order.
-void parse_args(CLI::App& app, std::vector<std::string> args) {
-  std::reverse(args.begin(), args.end());
-  try {
-    app.parse(args);
-  } catch (const CLI::Error& e) {
-    throw_usage(e);
-  }
-}
-
-/// `graspga plan`'s options, parsed from the arguments the Python layer built from keyword
-/// arguments (`max_q=30` -> `--max-q 30`); the hand loaded once.
+/// A plan's options, from the arguments the Python layer built from keyword arguments
+/// (`max_q=30` -> `--max-q 30`), bound by the params' protocol; the hand loaded once.
 class PlannerCore {
  public:
   explicit PlannerCore(const std::vector<std::string>& args) {
-    add_plan_command(app_, o_);
-    std::vector<std::string> all = {"plan", "<arrays>"};
-    all.insert(all.end(), args.begin(), args.end());
-    parse_args(app_, all);
-    try {
-      resolve_plan_options(o_);
-    } catch (const CLI::Error& e) {
-      throw_usage(e);
-    }
-    hand_path_ = find_hand(o_.hand);
+    params_ = params_from_args(args, &named_);
+    hand_path_ = find_hand(params_.hand);
     hand_ = std::make_unique<HandModel>(load_hand(hand_path_));
   }
 
   /// The options in force, as `graspga plan --print-config` prints them.
-  std::string describe() const { return describe_options(*o_.command); }
+  std::string describe() const { return describe_params(params_, named_); }
   const HandModel& hand() const { return *hand_; }
 
-  /// Perception options for one input: a file (`path`) or arrays (`path` empty).
-  PerceptionOptions perception_for(const std::string& path, const std::string& intrinsics_path,
-                                   const std::string& rgb_path, std::optional<double> depth_scale,
-                                   std::size_t views_in_memory = 0) const {
-    PerceptionOptions po = o_.perception;
+  /// Perception params for files (`paths`: one input or several views, `pose_files` as the
+  /// CLI's --poses) or for arrays (`paths` empty; `views_in_memory` of them).
+  PerceptionParams perception_for(std::vector<std::string> paths, const std::vector<std::string>& pose_files,
+                                  const std::string& intrinsics_path, const std::string& rgb_path,
+                                  std::optional<double> depth_scale, std::size_t views_in_memory = 0) const {
+    PipelineParams p = params_;
+    PerceptionParams& po = p.perception;
+    po.inputs = std::move(paths);
+    po.poses = pose_files;
     po.views_in_memory = views_in_memory;
-    po.input.path = path;
-    po.inputs.clear();  // the parse's placeholder INPUT; the module plans one input
     if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
     if (!rgb_path.empty()) po.input.rgb_path = rgb_path;
     if (depth_scale) po.input.depth_units_per_m = *depth_scale;
-    po.finalize();
-    po.seg.threads = o_.params.search.threads;  // the planner's threads bound the labelling's
-    return po;
+    return plan_perception(p);
   }
-
-  /// Perception options for several views in files, as the CLI takes them: `pose_files` a
-  /// TUM trajectory, one file per view, or none (each view's own pose.yaml or VIEWPOINT).
-  PerceptionOptions perception_for_views(const std::vector<std::string>& paths,
-                                         const std::vector<std::string>& pose_files, const std::string& intrinsics_path,
-                                         std::optional<double> depth_scale) const {
-    if (paths.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 inputs");
-    PerceptionOptions po = o_.perception;
-    po.inputs = paths;
-    po.poses = pose_files;
-    if (!intrinsics_path.empty()) po.input.intrinsics_path = intrinsics_path;
-    if (depth_scale) po.input.depth_units_per_m = *depth_scale;
-    po.finalize();
-    po.fusion.threads = o_.params.search.threads;  // the planner's threads bound the fusion's
-    po.seg.threads = o_.params.search.threads;     // and the labelling's
-    return po;
+  /// The depth scale in force: the call's, else the Planner's `depth_scale` option.
+  double depth_scale(std::optional<double> given) const {
+    return given ? *given : params_.perception.input.depth_units_per_m;
   }
 
   /// The output folder of `out` (nullopt for ""), checked before any work as the CLI's
   /// --out is: writable, and never over an input or a file graspga did not write.
-  std::optional<OutputFolder> output_folder(const std::string& out, const InputSpec& input) const {
+  std::optional<OutputFolder> output_folder(const std::string& out, const PerceptionParams& po) const {
     if (out.empty()) return std::nullopt;
-    return OutputFolder(out, plan_outputs(), input_files(input, {o_.config, hand_path_, hand_->urdf_path}));
-  }
-  std::optional<OutputFolder> output_folder(const std::string& out, const PerceptionOptions& po) const {
-    if (out.empty()) return std::nullopt;
-    return OutputFolder(out, plan_outputs(), input_files(po, {o_.config, hand_path_, hand_->urdf_path}));
+    return OutputFolder(out, plan_outputs(), input_files(po, {params_.config, hand_path_, hand_->urdf_path}));
   }
 
-  /// Plans on a perceived input: grasps.json's text, and when no pregrasp was found the
-  /// message of the error `plan` ends with. With `out`, the CLI's files are written there
-  /// first (grasps.json's timings then count the writing).
-  std::pair<std::string, std::string> plan(const PerceptionOptions& po, Perceived perceived,
-                                           std::chrono::steady_clock::time_point t0,
-                                           std::optional<OutputFolder>& out) const {
+  /// Perceives and plans: grasps.json's text, and when no pregrasp was found the message of
+  /// the error `plan` ends with. With `out`, the CLI's files are written there first
+  /// (grasps.json's timings then count the writing).
+  std::pair<std::string, std::string> plan(const PerceptionParams& po, Source source,
+                                           std::chrono::steady_clock::time_point t0, const std::string& out) const {
+    std::optional<OutputFolder> folder = output_folder(out, po);
+    Perceived perceived = perceive_source(po, std::move(source));
     if (perceived.target < 0) throw Error(ErrorKind::kUsage, perceived.target_error);
-    const auto products = plan_perceived(po, o_.params, *hand_, std::move(perceived));
+    const auto products = plan_perceived(po, params_.planner, *hand_, std::move(perceived));
     nlohmann::json j;
-    if (out) {
-      j = write_plan_outputs(*out, *products, t0);
+    if (folder) {
+      j = write_plan_outputs(*folder, *products, t0);
     } else {
       j = products->grasps;
       const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -149,44 +112,21 @@ class PlannerCore {
   }
 
  private:
-  CLI::App app_{"graspga"};
-  PlanOptions o_;
+  PipelineParams params_;
+  std::set<std::string> named_;
   std::string hand_path_;
   std::unique_ptr<HandModel> hand_;
 };
 
-/// `graspga segment`'s perception options, parsed the same way.
-PerceptionOptions segment_options(const std::vector<std::string>& args, const std::string& path,
-                                  std::optional<double> depth_scale) {
-  CLI::App app{"graspga"};
-  SegmentOptions o;
-  add_segment_command(app, o);
-  std::vector<std::string> all = {"segment", path.empty() ? "<arrays>" : path, "--out", "<none>"};
-  all.insert(all.end(), args.begin(), args.end());
-  parse_args(app, all);
-  if (!o.config.empty()) apply_config_file(*o.command, o.config);
-  PerceptionOptions po = o.perception;
-  po.inputs.clear();  // one input: input.path (the parse's INPUT, or arrays)
-  po.input.path = path;
-  if (depth_scale) po.input.depth_units_per_m = *depth_scale;
-  po.finalize();
-  return po;
-}
-
-/// The same for several views in files (`pose_files` as the CLI's --poses).
-PerceptionOptions segment_views_options(const std::vector<std::string>& args, const std::vector<std::string>& paths,
-                                        const std::vector<std::string>& pose_files, std::optional<double> depth_scale) {
-  if (paths.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 inputs");
-  CLI::App app{"graspga"};
-  SegmentOptions o;
-  add_segment_command(app, o);
-  std::vector<std::string> all = {"segment", paths[0], "--out", "<none>"};
-  all.insert(all.end(), args.begin(), args.end());
-  parse_args(app, all);
-  if (!o.config.empty()) apply_config_file(*o.command, o.config);
-  PerceptionOptions po = o.perception;
-  po.inputs = paths;
+/// `graspga segment`'s options (perception only), bound the same way; `paths` and
+/// `pose_files` as the CLI's INPUT and --poses (empty for arrays).
+PerceptionParams segment_options(const std::vector<std::string>& args, std::vector<std::string> paths,
+                                 const std::vector<std::string>& pose_files, std::optional<double> depth_scale,
+                                 std::size_t views_in_memory = 0) {
+  PerceptionParams po = perception_from_args(args);
+  po.inputs = std::move(paths);
   po.poses = pose_files;
+  po.views_in_memory = views_in_memory;
   if (depth_scale) po.input.depth_units_per_m = *depth_scale;
   po.finalize();
   return po;
@@ -297,23 +237,16 @@ std::vector<Eigen::Isometry3d> poses_from(const py::list& poses) {
 
 /// Several views given as arrays (read from numpy: the GIL held), with one 4 x 4 pose X_WC
 /// each; at least two.
-struct ArrayViews {
-  std::vector<LoadedInput> views;
-  std::vector<std::string> names;  ///< "view 0", "view 1", ...
-  std::vector<Eigen::Isometry3d> X_WC;
-};
-ArrayViews views_from_arrays(const py::list& data, const py::list& Ks, const py::list& rgbs,
-                             const py::list& pose_matrices, double depth_scale) {
+Source views_from_arrays(const py::list& data, const py::list& Ks, const py::list& rgbs,
+                         const py::list& pose_matrices, double depth_scale) {
   if (data.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 arrays");
   if (pose_matrices.size() != data.size())
     throw Error(ErrorKind::kBadInput, std::to_string(data.size()) + " views given as arrays with " +
                                           std::to_string(pose_matrices.size()) +
                                           " poses: give poses=[X_WC, ...], one 4 x 4 camera pose per view");
-  ArrayViews v;
-  for (std::size_t k = 0; k < data.size(); ++k) {
-    v.views.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
-    v.names.push_back("view " + std::to_string(k));
-  }
+  Source v;
+  for (std::size_t k = 0; k < data.size(); ++k)
+    v.inputs.push_back(input_from_arrays(data[k].cast<py::array>(), Ks[k], rgbs[k], depth_scale));
   v.X_WC = poses_from(pose_matrices);
   return v;
 }
@@ -428,8 +361,6 @@ PYBIND11_MODULE(_graspga, m) {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
       PyErr_SetString(g_errors.kinds[static_cast<int>(e.kind())], e.what());
-    } catch (const CLI::Error& e) {
-      PyErr_SetString(g_errors.kinds[static_cast<int>(ErrorKind::kUsage)], e.what());
     }
   });
 
@@ -449,26 +380,23 @@ PYBIND11_MODULE(_graspga, m) {
              std::optional<double> depth_scale, const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
             py::gil_scoped_release release;
-            const PerceptionOptions po = c.perception_for(path, intrinsics, rgb, depth_scale);
-            std::optional<OutputFolder> folder = c.output_folder(out, po.input);
-            Perceived perceived = perceive(po.input, po.seg, po.selector());
-            return c.plan(po, std::move(perceived), t0, folder);
+            const PerceptionParams po = c.perception_for({path}, {}, intrinsics, rgb, depth_scale);
+            return c.plan(po, {}, t0, out);
           },
           py::arg("path"), py::arg("intrinsics") = "", py::arg("rgb") = "", py::arg("depth_scale") = py::none(),
           py::arg("out") = "")
       .def(
           "plan_arrays",
           [](const PlannerCore& c, const py::array& data, const py::object& K, const py::object& rgb,
-             double depth_scale, const std::string& out) {
+             std::optional<double> depth_scale, const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
-            LoadedInput in = input_from_arrays(data, K, rgb, depth_scale);  // with the GIL: reads numpy
+            Source source;  // read from numpy with the GIL
+            source.inputs.push_back(input_from_arrays(data, K, rgb, c.depth_scale(depth_scale)));
             py::gil_scoped_release release;
-            const PerceptionOptions po = c.perception_for("", "", "", std::nullopt);
-            std::optional<OutputFolder> folder = c.output_folder(out, po.input);
-            Perceived perceived = perceive_loaded(std::move(in), po.seg, po.selector());
-            return c.plan(po, std::move(perceived), t0, folder);
+            const PerceptionParams po = c.perception_for({}, {}, "", "", std::nullopt);
+            return c.plan(po, std::move(source), t0, out);
           },
-          py::arg("data"), py::arg("K") = py::none(), py::arg("rgb") = py::none(), py::arg("depth_scale") = 1000.0,
+          py::arg("data"), py::arg("K") = py::none(), py::arg("rgb") = py::none(), py::arg("depth_scale") = py::none(),
           py::arg("out") = "")
       .def(
           "plan_views",
@@ -476,45 +404,39 @@ PYBIND11_MODULE(_graspga, m) {
              const py::list& pose_matrices, const std::string& intrinsics, std::optional<double> depth_scale,
              const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
-            const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);  // with the GIL
+            if (paths.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 inputs");
+            Source source;
+            source.X_WC = poses_from(pose_matrices);  // with the GIL
             py::gil_scoped_release release;
-            const PerceptionOptions po = c.perception_for_views(paths, pose_files, intrinsics, depth_scale);
-            std::optional<OutputFolder> folder = c.output_folder(out, po);
-            Perceived perceived = X_WC.empty()
-                                      ? perceive_options(po)
-                                      : perceive_views(po.view_specs(), X_WC, po.fusion, po.seg, po.selector());
-            return c.plan(po, std::move(perceived), t0, folder);
+            const PerceptionParams po = c.perception_for(paths, pose_files, intrinsics, "", depth_scale);
+            return c.plan(po, std::move(source), t0, out);
           },
           py::arg("paths"), py::arg("pose_files"), py::arg("pose_matrices"), py::arg("intrinsics") = "",
           py::arg("depth_scale") = py::none(), py::arg("out") = "")
       .def(
           "plan_view_arrays",
           [](const PlannerCore& c, const py::list& data, const py::list& Ks, const py::list& rgbs,
-             const py::list& pose_matrices, double depth_scale, const std::string& out) {
+             const py::list& pose_matrices, std::optional<double> depth_scale, const std::string& out) {
             const auto t0 = std::chrono::steady_clock::now();
-            ArrayViews v = views_from_arrays(data, Ks, rgbs, pose_matrices, depth_scale);  // with the GIL
+            Source source = views_from_arrays(data, Ks, rgbs, pose_matrices, c.depth_scale(depth_scale));
             py::gil_scoped_release release;
-            const PerceptionOptions po = c.perception_for("", "", "", std::nullopt, v.views.size());
-            std::optional<OutputFolder> folder = c.output_folder(out, po.input);
-            Perceived perceived =
-                perceive_loaded_views(std::move(v.views), v.X_WC, v.names, po.fusion, po.seg, po.selector());
-            return c.plan(po, std::move(perceived), t0, folder);
+            const PerceptionParams po = c.perception_for({}, {}, "", "", std::nullopt, source.inputs.size());
+            return c.plan(po, std::move(source), t0, out);
           },
-          py::arg("data"), py::arg("K"), py::arg("rgb"), py::arg("pose_matrices"), py::arg("depth_scale") = 1000.0,
+          py::arg("data"), py::arg("K"), py::arg("rgb"), py::arg("pose_matrices"), py::arg("depth_scale") = py::none(),
           py::arg("out") = "");
 
+  // segment(): files or arrays, one input or several views; `args` the perception options.
   m.def(
       "segment_file",
-      [](const std::string& path, const std::vector<std::string>& args, const std::string& intrinsics,
+      [](const std::string& path, std::vector<std::string> args, const std::string& intrinsics,
          const std::string& rgb, std::optional<double> depth_scale) {
         Perceived p;
         {
           py::gil_scoped_release release;
-          std::vector<std::string> all = args;
-          if (!intrinsics.empty()) all.insert(all.end(), {"--intrinsics", intrinsics});
-          if (!rgb.empty()) all.insert(all.end(), {"--rgb", rgb});
-          const PerceptionOptions po = segment_options(all, path, depth_scale);
-          p = perceive(po.input, po.seg, po.selector());
+          if (!intrinsics.empty()) args.insert(args.end(), {"--intrinsics", intrinsics});
+          if (!rgb.empty()) args.insert(args.end(), {"--rgb", rgb});
+          p = perceive_source(segment_options(args, {path}, {}, depth_scale));
         }
         return scene_dict(p);
       },
@@ -523,33 +445,32 @@ PYBIND11_MODULE(_graspga, m) {
   m.def(
       "segment_arrays",
       [](const py::array& data, const std::vector<std::string>& args, const py::object& K, const py::object& rgb,
-         double depth_scale) {
-        LoadedInput in = input_from_arrays(data, K, rgb, depth_scale);
+         std::optional<double> depth_scale) {
+        const PerceptionParams po = segment_options(args, {}, {}, depth_scale);
+        Source source;
+        source.inputs.push_back(input_from_arrays(data, K, rgb, po.input.depth_units_per_m));
         Perceived p;
         {
           py::gil_scoped_release release;
-          const PerceptionOptions po = segment_options(args, "", std::nullopt);
-          p = perceive_loaded(std::move(in), po.seg, po.selector());
+          p = perceive_source(po, std::move(source));
         }
         return scene_dict(p);
       },
       py::arg("data"), py::arg("args"), py::arg("K") = py::none(), py::arg("rgb") = py::none(),
-      py::arg("depth_scale") = 1000.0);
-
+      py::arg("depth_scale") = py::none());
   m.def(
       "segment_views",
       [](const std::vector<std::string>& paths, const std::vector<std::string>& pose_files,
-         const py::list& pose_matrices, const std::vector<std::string>& args, const std::string& intrinsics,
+         const py::list& pose_matrices, std::vector<std::string> args, const std::string& intrinsics,
          std::optional<double> depth_scale) {
-        const std::vector<Eigen::Isometry3d> X_WC = poses_from(pose_matrices);
+        if (paths.size() < 2) throw Error(ErrorKind::kUsage, "several views: give at least 2 inputs");
+        Source source;
+        source.X_WC = poses_from(pose_matrices);
         Perceived p;
         {
           py::gil_scoped_release release;
-          std::vector<std::string> all = args;
-          if (!intrinsics.empty()) all.insert(all.end(), {"--intrinsics", intrinsics});
-          const PerceptionOptions po = segment_views_options(all, paths, pose_files, depth_scale);
-          p = X_WC.empty() ? perceive_options(po)
-                           : perceive_views(po.view_specs(), X_WC, po.fusion, po.seg, po.selector());
+          if (!intrinsics.empty()) args.insert(args.end(), {"--intrinsics", intrinsics});
+          p = perceive_source(segment_options(args, paths, pose_files, depth_scale), std::move(source));
         }
         return scene_dict(p);
       },
@@ -558,18 +479,18 @@ PYBIND11_MODULE(_graspga, m) {
   m.def(
       "segment_view_arrays",
       [](const py::list& data, const py::list& Ks, const py::list& rgbs, const py::list& pose_matrices,
-         const std::vector<std::string>& args, double depth_scale) {
-        ArrayViews v = views_from_arrays(data, Ks, rgbs, pose_matrices, depth_scale);  // with the GIL
+         const std::vector<std::string>& args, std::optional<double> depth_scale) {
+        const PerceptionParams po = segment_options(args, {}, {}, depth_scale, data.size());
+        Source source = views_from_arrays(data, Ks, rgbs, pose_matrices, po.input.depth_units_per_m);
         Perceived p;
         {
           py::gil_scoped_release release;
-          const PerceptionOptions po = segment_options(args, "", std::nullopt);
-          p = perceive_loaded_views(std::move(v.views), v.X_WC, v.names, po.fusion, po.seg, po.selector());
+          p = perceive_source(po, std::move(source));
         }
         return scene_dict(p);
       },
       py::arg("data"), py::arg("K"), py::arg("rgb"), py::arg("pose_matrices"), py::arg("args"),
-      py::arg("depth_scale") = 1000.0);
+      py::arg("depth_scale") = py::none());
 
   m.def(
       "load_depth",

@@ -657,35 +657,39 @@ ObservedSupport observed_support(const ObjectModel& model, const std::vector<Eig
   return out;
 }
 
-MeshMethod parse_mesh_method(const std::string& s) {
-  if (s == "hull") return MeshMethod::kConvexHull;
-  if (s == "poisson") return MeshMethod::kPoisson;
-  if (s == "greedy") return MeshMethod::kGreedy;
-  if (s == "heightfield") return MeshMethod::kHeightField;
-  throw Error(ErrorKind::kUsage, "--mesh expects hull, heightfield, poisson or greedy, got '" + s + "'");
+template <>
+const std::vector<std::pair<std::string, MeshMethod>>& enum_names<MeshMethod>() {
+  static const std::vector<std::pair<std::string, MeshMethod>> names = {{"hull", MeshMethod::kConvexHull},
+                                                                        {"heightfield", MeshMethod::kHeightField},
+                                                                        {"poisson", MeshMethod::kPoisson},
+                                                                        {"greedy", MeshMethod::kGreedy}};
+  return names;
 }
 
+template <>
+const std::vector<std::pair<std::string, CompletionMethod>>& enum_names<CompletionMethod>() {
+  static const std::vector<std::pair<std::string, CompletionMethod>> names = {{"mirror", CompletionMethod::kMirror},
+                                                                              {"none", CompletionMethod::kNone}};
+  return names;
+}
+
+MeshMethod parse_mesh_method(const std::string& s) { return parse_enum<MeshMethod>(s, "mesh method"); }
+
 CompletionMethod parse_completion_method(const std::string& s) {
-  if (s == "mirror") return CompletionMethod::kMirror;
-  if (s == "none") return CompletionMethod::kNone;
-  throw Error(ErrorKind::kUsage, "--completion expects mirror or none, got '" + s + "'");
+  return parse_enum<CompletionMethod>(s, "completion method");
 }
 
 const char* to_string(MeshMethod m) {
-  switch (m) {
-    case MeshMethod::kConvexHull:
-      return "hull";
-    case MeshMethod::kPoisson:
-      return "poisson";
-    case MeshMethod::kGreedy:
-      return "greedy";
-    case MeshMethod::kHeightField:
-      return "heightfield";
-  }
+  for (const auto& [name, v] : enum_names<MeshMethod>())
+    if (v == m) return name.c_str();
   return "?";
 }
 
-const char* to_string(CompletionMethod m) { return m == CompletionMethod::kMirror ? "mirror" : "none"; }
+const char* to_string(CompletionMethod m) {
+  for (const auto& [name, v] : enum_names<CompletionMethod>())
+    if (v == m) return name.c_str();
+  return "?";
+}
 
 TriangleMesh mesh_by_origin_C(const ObjectModel& model, const Rgb8& observed, const Rgb8& inferred) {
   TriangleMesh m = model.mesh_C;

@@ -62,36 +62,8 @@ PlannerParams PlannerParams::paper() {
   return p;
 }
 
-namespace {
-
-/// Checks each field against the range its visit() states.
-struct RangeCheck {
-  template <class T>
-  void value(const char* name, const T& x, const std::string&, T lo, T hi) {
-    if constexpr (std::is_floating_point_v<T>) {
-      if (!std::isfinite(x)) throw Error(ErrorKind::kUsage, std::string("--") + name + " must be a finite number");
-    }
-    if (x < lo || x > hi)
-      throw Error(ErrorKind::kUsage, std::string("--") + name + " must be in [" + std::to_string(lo) + ", " +
-                                         std::to_string(hi) + "], got " + std::to_string(x));
-  }
-  void length(const char* name, const double& x, const std::string& help, double lo, double hi) {
-    value(name, x, help, lo, hi);
-  }
-  template <class E>
-  void choice(const char*, const E&, const std::string&) {}
-  template <class S>
-  void group(const char*, S& s) {
-    visit(*this, s);
-  }
-};
-
-}  // namespace
-
 void PlannerParams::validate() const {
-  RangeCheck check;
-  PlannerParams fields = *this;  // visit() walks mutable fields; the check only reads them
-  visit(check, fields);
+  check_ranges(*this);
   if (search.ga.population % 2) throw Error(ErrorKind::kUsage, "--population must be even and >= 2");
 }
 

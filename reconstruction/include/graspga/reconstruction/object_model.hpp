@@ -12,6 +12,7 @@
 #include "graspga/perception/perceive.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "graspga/core/mesh.hpp"
+#include "graspga/core/params.hpp"
 
 namespace graspga {
 
@@ -138,6 +139,11 @@ struct ObservedSupport {
 ObservedSupport observed_support(const ObjectModel& model, const std::vector<Eigen::Vector3d>& p_O);
 
 /// Parses "hull", "heightfield", "poisson", "greedy" / "mirror", "none". @throws Error(kUsage).
+template <>
+const std::vector<std::pair<std::string, MeshMethod>>& enum_names<MeshMethod>();
+template <>
+const std::vector<std::pair<std::string, CompletionMethod>>& enum_names<CompletionMethod>();
+/// By name (enum_names()). @throws Error(kUsage).
 MeshMethod parse_mesh_method(const std::string& s);
 CompletionMethod parse_completion_method(const std::string& s);
 const char* to_string(MeshMethod m);

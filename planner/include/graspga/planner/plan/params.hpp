@@ -2,19 +2,14 @@
 /// @file
 /// The planner's parameters, one struct per stage, each the single source of its defaults
 /// (chosen with `graspga evaluate`, docs/planner.md). `visit(v, params)` walks a struct's
-/// fields with their names, units and meaning; the CLI options, `--config`, `--print-config`
-/// and the parameter echo in grasps.json are all bound by it (apps/param_binding.hpp), as
-/// Drake's Serialize(Archive*) does. A visitor implements:
-///   v.value(name, field, help, lo, hi)     a number or count (bounds inclusive)
-///   v.length(name, field_m, help, lo, hi)  metres, shown in millimetres where people type it
-///   v.choice(name, field, help)            an enum, by the names of enum_names<E>()
-///   v.group(name, substruct)               a nested struct (visit(v, substruct))
+/// fields with their names, units and meaning, by the protocol of graspga/core/params.hpp.
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "graspga/core/error.hpp"
+#include "graspga/core/params.hpp"
 #include "graspga/planner/grasp/wrench_quality.hpp"
 #include "graspga/planner/search/grasp_objective.hpp"
 #include "graspga/planner/search/optimizer.hpp"
@@ -30,9 +25,6 @@ enum class RankBy {
   kEpsilon,  ///< the executed grasp's epsilon on the model (then Q)
 };
 
-/// Each enum's names, in the order shown in help texts.
-template <class E>
-const std::vector<std::pair<std::string, E>>& enum_names();
 template <>
 const std::vector<std::pair<std::string, OptimizerKind>>& enum_names<OptimizerKind>();
 template <>
@@ -44,30 +36,6 @@ const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>();
 enum class QTarget;
 template <>
 const std::vector<std::pair<std::string, QTarget>>& enum_names<QTarget>();
-
-/// The name of an enum value ("ga", "closure", ...).
-template <class E>
-std::string enum_name(E value) {
-  for (const auto& [name, v] : enum_names<E>())
-    if (v == value) return name;
-  return "?";
-}
-/// "a, b or c": the names of an enum, for messages.
-template <class E>
-std::string enum_choices() {
-  std::string s;
-  const auto& names = enum_names<E>();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].first;
-  return s;
-}
-/// @throws Error(kUsage) naming `what` (an option) and the choices.
-template <class E>
-E parse_enum(const std::string& name, const std::string& what) {
-  for (const auto& [n, v] : enum_names<E>())
-    if (n == name) return v;
-  throw Error(ErrorKind::kUsage, what + " expects " + enum_choices<E>() + ", got '" + name + "'");
-}
 
 /// The planning problem built from an object model and a hand (GraspProblem).
 /// What Q's nearest points are taken from.

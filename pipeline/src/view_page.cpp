@@ -7,7 +7,7 @@
 
 #include "graspga/perception/scene_view.hpp"
 
-namespace graspga::app {
+namespace graspga {
 
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "-";
@@ -191,4 +191,4 @@ ScenePage segmentation_page(const std::string& input_path, const Perceived& perc
   return page;
 }
 
-}  // namespace graspga::app
+}  // namespace graspga

@@ -7,7 +7,7 @@
 #include "graspga/perception/scene_page.hpp"
 #include "graspga/reconstruction/object_model.hpp"
 
-namespace graspga::app {
+namespace graspga {
 
 /// The most input points a page draws (every k-th, for display only; docs/formats.md).
 constexpr std::size_t kPagePoints = 80000;
@@ -32,4 +32,4 @@ ScenePage segmentation_page(const std::string& input_path, const Perceived& perc
 /// "12.3" with `digits` decimals.
 std::string fixed(double v, int digits);
 
-}  // namespace graspga::app
+}  // namespace graspga
