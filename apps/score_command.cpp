@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspga/pipeline/exit_codes.hpp"
+#include "param_binding.hpp"
 #include "graspga/core/error.hpp"
 #include "graspga/evaluation/scenegen.hpp"
 #include "graspga/perception/input.hpp"
@@ -31,7 +32,8 @@ void add_score_command(CLI::App& app, ScoreOptions& o) {
       ->required();
   cmd->add_option("--hand", o.hand, "hand name or sidecar path")->capture_default_str();
   cmd->add_option("--pose", o.pose,
-                  "the hand's base (palm) frame in the object's frame: X,Y,Z (metres),QW,QX,QY,QZ (unit quaternion)")
+                  "the hand's base (palm) frame in the object's frame: X,Y,Z (metres),QX,QY,QZ,QW (unit quaternion, "
+                  "grasps.json's order)")
       ->delimiter(',')
       ->expected(7);
   cmd->add_option("--dofs", o.dofs, "DOF values in the hand's DOF order (`graspga hands H`), radians")->delimiter(',');
@@ -42,9 +44,11 @@ void add_score_command(CLI::App& app, ScoreOptions& o) {
   cmd->add_flag("--table", o.table, "a table fills z <= 0 of the object's frame (an obstacle)");
   cmd->add_flag("--points", o.points,
                 "Q to the object's points (a mesh sampled at 6000 points) instead of its surface");
-  cmd->add_option("--friction", o.friction, "friction coefficient of the closed grasp's wrench space")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
+  // The closed grasp's wrench space, as the planner's (its fields and defaults, written once).
+  CliBinder problem(*cmd, {"space", "q-to", "clearance"});
+  visit(problem, o.problem);
+  CliBinder ranking(*cmd, {"rank-by"});
+  visit(ranking, o.ranking);
   cmd->add_option("--picture", o.picture,
                   "also write a PNG: the object (blue) with the hand at the pose (orange, left) and closed (green, "
                   "right)");
@@ -56,7 +60,7 @@ namespace {
 json pose_of(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
   return {{"position_m", {X.translation().x(), X.translation().y(), X.translation().z()}},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
 /// Pose and DOFs from a plan's grasps.json: pregrasps[index].pose_object and dof_values.
@@ -115,7 +119,7 @@ int run_score(const ScoreOptions& o) {
     if (!o.pose.empty() || !o.dofs.empty()) throw Error(ErrorKind::kUsage, "--from excludes --pose and --dofs");
     read_from_plan(o, hand, X_OB, dofs);
   } else {
-    if (o.pose.size() != 7) throw Error(ErrorKind::kUsage, "--pose X,Y,Z,QW,QX,QY,QZ is required (or --from)");
+    if (o.pose.size() != 7) throw Error(ErrorKind::kUsage, "--pose X,Y,Z,QX,QY,QZ,QW is required (or --from)");
     if (static_cast<int>(o.dofs.size()) != hand.dof_count()) {
       std::string names;
       for (const auto& d : hand.dofs) names += (names.empty() ? "" : ",") + d.name;
@@ -124,10 +128,10 @@ int run_score(const ScoreOptions& o) {
     }
     for (double v : o.pose)
       if (!std::isfinite(v)) throw Error(ErrorKind::kUsage, "--pose: values must be finite numbers");
-    Eigen::Quaterniond q(o.pose[3], o.pose[4], o.pose[5], o.pose[6]);
+    Eigen::Quaterniond q(o.pose[6], o.pose[3], o.pose[4], o.pose[5]);  // w, x, y, z
     if (std::abs(q.norm() - 1.0) > 1e-3)
       throw Error(ErrorKind::kUsage,
-                  "--pose: the quaternion (w, x, y, z) must have unit norm, got " + std::to_string(q.norm()));
+                  "--pose: the quaternion (x, y, z, w) must have unit norm, got " + std::to_string(q.norm()));
     X_OB.linear() = q.normalized().toRotationMatrix();
     X_OB.translation() = Eigen::Vector3d(o.pose[0], o.pose[1], o.pose[2]);
     dofs = Eigen::Map<const Eigen::VectorXd>(o.dofs.data(), static_cast<Eigen::Index>(o.dofs.size()));
@@ -154,9 +158,9 @@ int run_score(const ScoreOptions& o) {
   ProblemParams pp;
   pp.clearance_m = kGridClearanceM;
   pp.q_to = o.points || input.kind != InputKind::kMesh ? QTarget::kPoints : QTarget::kSurface;
-  pp.friction = o.friction;
+  pp.friction = o.problem.friction;
   const GraspProblem problem(hand, std::move(geometry), pp);
-  const GraspScore s = score_grasp(problem, X_OB, dofs, WrenchQualityParams{o.friction, 8});
+  const GraspScore s = score_grasp(problem, X_OB, dofs, WrenchQualityParams{o.problem.friction, o.ranking.cone_edges});
   const bool free = !s.collision.object && !s.collision.table;
   if (!o.picture.empty()) {
     std::error_code ec;
@@ -211,7 +215,7 @@ int run_score(const ScoreOptions& o) {
                         {"force_closure", s.quality.force_closure},
                         {"epsilon", s.quality.epsilon},
                         {"volume", s.quality.volume},
-                        {"friction", o.friction}}}};
+                        {"friction", o.problem.friction}}}};
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -240,7 +244,7 @@ int run_score(const ScoreOptions& o) {
   std::cout << "; " << (closed_free ? "collision-free" : "COLLIDES") << "; "
             << (s.quality.force_closure ? "force closure" : "no force closure") << ", epsilon " << std::setprecision(4)
             << s.quality.epsilon << ", volume " << std::scientific << std::setprecision(3) << s.quality.volume
-            << " (friction " << std::fixed << std::setprecision(2) << o.friction << ")\n";
+            << " (friction " << std::fixed << std::setprecision(2) << o.problem.friction << ")\n";
   return 0;
 }
 

@@ -264,7 +264,7 @@ class Planner:
                 raise UsageError("intrinsics: a file path goes with a file input; give K=... with an array")
             text, error = self._core.plan_arrays(arr, None if K is None else _np.asarray(K, dtype=float),
                                                  None if rgb is None else _np.asarray(rgb),
-                                                 1000.0 if depth_scale is None else float(depth_scale), out_dir)
+                                                 None if depth_scale is None else float(depth_scale), out_dir)
         else:
             if K is not None:
                 raise UsageError("K: a camera matrix goes with an array input; give intrinsics=PATH with a file")
@@ -286,7 +286,7 @@ class Planner:
             text, error = self._core.plan_view_arrays(
                 [_np.asarray(v) for v in views], [None if k is None else _np.asarray(k, dtype=float) for k in Ks],
                 [None if c is None else _np.asarray(c) for c in rgbs], [_np.asarray(p, dtype=float) for p in poses],
-                1000.0 if depth_scale is None else float(depth_scale), out_dir)
+                None if depth_scale is None else float(depth_scale), out_dir)
             return _finish(text, error)
         if any(_is_array(v) for v in views):
             raise UsageError("several views: all files or all arrays, not both")
@@ -381,7 +381,7 @@ def segment(input, K=None, rgb=None, depth_scale=None, intrinsics=None, poses=No
             Ks = [None if k is None else _np.asarray(k, dtype=float) for k in _per_view(K, len(views), "K")]
             rgbs = [None if c is None else _np.asarray(c) for c in _per_view(rgb, len(views), "rgb")]
             d = _core.segment_view_arrays([_np.asarray(v) for v in views], Ks, rgbs, matrices, args,
-                                          1000.0 if depth_scale is None else float(depth_scale))
+                                          None if depth_scale is None else float(depth_scale))
         elif any(_is_array(v) for v in views):
             raise UsageError("several views: all files or all arrays, not both")
         else:
@@ -394,7 +394,7 @@ def segment(input, K=None, rgb=None, depth_scale=None, intrinsics=None, poses=No
     if _is_array(input):
         d = _core.segment_arrays(_np.asarray(input), args, None if K is None else _np.asarray(K, dtype=float),
                                  None if rgb is None else _np.asarray(rgb),
-                                 1000.0 if depth_scale is None else float(depth_scale))
+                                 None if depth_scale is None else float(depth_scale))
     else:
         d = _core.segment_file(_path(input, "input"), args, "" if intrinsics is None else _path(intrinsics, "intrinsics"),
                                "" if rgb is None else _path(rgb, "rgb"),

@@ -41,6 +41,12 @@ def test_integer_depth_with_a_scale_is_the_same_as_metres(tmp_path):
     # In TUM's units (5000 a metre) the same scene: the same table and object, to 0.1 mm.
     c = planner.plan(np.round(depth * 5000).astype(np.uint16), K=K, depth_scale=5000)
     np.testing.assert_allclose(c.as_dict()["table_plane_C"], a.as_dict()["table_plane_C"], atol=1e-3)
+    # The Planner's own depth_scale option is the scale of its arrays (it was taken as 1000).
+    tum = graspga.Planner(seed=5, evaluations=3000, threads=1, depth_scale=5000)
+    d = tum.plan(np.round(depth * 5000).astype(np.uint16), K=K)
+    assert comparable(d.as_dict()) == comparable(c.as_dict())
+    scene = graspga.segment(np.round(depth * 5000).astype(np.uint16), K=K, depth_scale=5000)
+    assert len(scene.objects) == 1
 
 
 def test_a_file_input_gives_the_cli_grasps_exactly(tmp_path):

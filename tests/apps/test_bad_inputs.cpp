@@ -561,7 +561,7 @@ std::vector<BadCase> cases() {
        "is an input of this command"},
       {"out_score_picture_is_the_object",
        {{"m.obj", "@" + src + "/data/samples/glass/object_0.obj"}},
-       "score {d}/m.obj --hand parallel --pose 0,0,0.3,1,0,0,0 --dofs 0.02 --picture {d}/m.obj",
+       "score {d}/m.obj --hand parallel --pose 0,0,0.3,0,0,0,1 --dofs 0.02 --picture {d}/m.obj",
        7,
        "refusing to overwrite it"},
       // Several views (docs/multiview.md): the glass sample twice, with poses that are wrong.

@@ -24,19 +24,19 @@ std::string reference_cylinder() {
 }
 
 struct Reference {
-  const char* pose;  // x, y, z (m), qw, qx, qy, qz
+  const char* pose;  // x, y, z (m), qx, qy, qz, qw
   const char* dofs;  // spread, f1, f2, f3 (rad)
   double energy;     // the simulator's mean delta (mm)
   bool table;        // its fourth row has the table top at z = 0
 };
 
 const Reference kReferences[] = {
-    {"0.036,0,0.060,0.70710678,0,-0.70710678,0", "0,0,0,0", 91.978, false},
-    {"0.036,0,0.060,0.70710678,0,-0.70710678,0", "0,1.3,1.3,1.3", 21.479, false},
-    {"0.036,0,0.060,0.70710678,0,-0.70710678,0", "0,1.48,1.48,1.48", 15.142, false},
-    {"-0.0216029,0.0285335,0.0508215,0.609623,0.352743,0.616683,-0.351616", "3.14159,1.54474,1.54474,1.54474", 14.108,
+    {"0.036,0,0.060,0,-0.70710678,0,0.70710678", "0,0,0,0", 91.978, false},
+    {"0.036,0,0.060,0,-0.70710678,0,0.70710678", "0,1.3,1.3,1.3", 21.479, false},
+    {"0.036,0,0.060,0,-0.70710678,0,0.70710678", "0,1.48,1.48,1.48", 15.142, false},
+    {"-0.0216029,0.0285335,0.0508215,0.352743,0.616683,-0.351616,0.609623", "3.14159,1.54474,1.54474,1.54474", 14.108,
      true},
-    {"-0.0068914,0.0409444,0.0108180,0.849924,0.519252,0.062749,0.063795", "3.14159,1.38478,1.38478,1.38478", 16.299,
+    {"-0.0068914,0.0409444,0.0108180,0.519252,0.062749,0.063795,0.849924", "3.14159,1.38478,1.38478,1.38478", 16.299,
      false},
 };
 
@@ -77,17 +77,17 @@ TEST(Score, RescoresAReportedPregraspAsThePlannerScoredIt) {
 TEST(Score, TextReportAndBadInput) {
   const std::string mesh = reference_cylinder();
   const test::ProgramRun ok = test::run_graspga("score " + mesh +
-                                                " --pose 0.036,0,0.060,0.70710678,0,-0.70710678,0 "
+                                                " --pose 0.036,0,0.060,0,-0.70710678,0,0.70710678 "
                                                 "--dofs 0,1.48,1.48,1.48");
   ASSERT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("Q = 15."), std::string::npos) << ok.out;
   EXPECT_NE(ok.out.find("f3_distal"), std::string::npos) << ok.out;
   EXPECT_NE(ok.out.find("closed grasp:"), std::string::npos) << ok.out;
   // Wrong counts, a quaternion that is not a rotation, and a missing file: clear errors.
-  EXPECT_EQ(test::run_graspga("score " + mesh + " --pose 0,0,0.1,1,0,0,0 --dofs 0,0,0").code, 2);
-  EXPECT_EQ(test::run_graspga("score " + mesh + " --pose 0,0,0.1,2,0,0,0 --dofs 0,0,0,0").code, 2);
+  EXPECT_EQ(test::run_graspga("score " + mesh + " --pose 0,0,0.1,0,0,0,1 --dofs 0,0,0").code, 2);
+  EXPECT_EQ(test::run_graspga("score " + mesh + " --pose 0,0,0.1,0,0,0,2 --dofs 0,0,0,0").code, 2);
   EXPECT_EQ(test::run_graspga("score " + mesh + " --pose 0,0,0.1,1,0,0 --dofs 0,0,0,0").code, 2);
-  const test::ProgramRun missing = test::run_graspga("score /nonexistent.obj --pose 0,0,0.1,1,0,0,0 --dofs 0,0,0,0");
+  const test::ProgramRun missing = test::run_graspga("score /nonexistent.obj --pose 0,0,0.1,0,0,0,1 --dofs 0,0,0,0");
   EXPECT_EQ(missing.code, 3) << missing.out;
 }
 

@@ -64,6 +64,37 @@ TEST(Plan, DefaultsRankExecutedGraspsThatHoldFirst) {
   }
 }
 
+TEST(Plan, SmallBudgetsAreSpentExactlyAndSharedByTheRestarts) {
+  // Budgets below the restarts or below one GA population: no run without a budget (an
+  // internal error once), no remainder dropped, no first population beyond the budget.
+  const Perceived3 glass = perceive_file(sample_path("glass"));
+  const GraspProblem problem(hand("barrett"), glass.model, ProblemParams{});
+  for (const std::int64_t evaluations : {3, 50, 1001}) {
+    PlannerParams params;
+    params.search.threads = 2;
+    params.search.evaluations = evaluations;
+    params.refinement.candidates = 0;
+    params.escalation.below = 0;
+    const PlanResult r = plan(problem, params);
+    EXPECT_EQ(r.search.evaluations, evaluations);
+  }
+  PlannerParams params;
+  params.search.threads = 2;
+  params.search.generations = 3;
+  params.refinement.candidates = 0;
+  params.escalation.below = 0;
+  EXPECT_EQ(plan(problem, params).search.generations, 3);
+  // Annealing keeps as many candidates as the ranking executes (its own list held 20).
+  params = PlannerParams{};
+  params.search.threads = 2;
+  params.search.optimizer = OptimizerKind::kSa;
+  params.search.evaluations = 20000;
+  params.search.restarts = 1;
+  params.refinement.candidates = 0;
+  params.escalation.below = 0;
+  EXPECT_GT(plan(problem, params).search.best_list.size(), 21u);
+}
+
 TEST(Plan, ThePaperPresetRanksByQAndClosesWhereTheSearchLeftTheHand) {
   const Perceived3 glass = perceive_file(sample_path("glass"));
   const PlannerParams params = PlannerParams::paper();

@@ -193,15 +193,25 @@ int refine_executed(const Stages& st, std::vector<PlannedGrasp>& grasps, std::si
 std::vector<Candidate> search(GraspObjective& objective, const SearchParams& sp, bool rank_by_epsilon,
                               std::size_t candidates, const ProgressCallback& report, OptimizerResult& out) {
   GaParams ga = sp.ga;
-  if (rank_by_epsilon) ga.best_list_size = std::max(ga.best_list_size, candidates);
-  const int runs = std::max(1, sp.restarts);
+  SaParams sa;
+  // Every optimiser keeps as many candidates as the ranking will execute.
+  if (rank_by_epsilon) {
+    ga.best_list_size = std::max(ga.best_list_size, candidates);
+    sa.best_list_size = std::max(sa.best_list_size, candidates);
+  }
   const Termination stop = sp.termination();
-  Termination part = stop;
-  part.max_evaluations = stop.max_evaluations / runs;
-  part.max_generations = stop.max_generations / runs;
-  part.max_seconds = stop.max_seconds / runs;
+  // The budget is shared by the runs, its remainder by the first ones; never more runs than
+  // evaluations or generations to share (a run with none would have no budget at all).
+  std::int64_t runs = std::max(1, sp.restarts);
+  if (stop.max_evaluations > 0) runs = std::min(runs, stop.max_evaluations);
+  if (stop.max_generations > 0) runs = std::min(runs, stop.max_generations);
+  const auto share = [runs](std::int64_t total, std::int64_t k) { return total / runs + (k < total % runs ? 1 : 0); };
   std::vector<std::vector<Candidate>> per_run;  // each run's best, then its best list
-  for (int k = 0; k < runs; ++k) {
+  for (std::int64_t k = 0; k < runs; ++k) {
+    Termination part = stop;
+    part.max_evaluations = share(stop.max_evaluations, k);
+    part.max_generations = share(stop.max_generations, k);
+    part.max_seconds = stop.max_seconds / static_cast<double>(runs);
     const std::int64_t offset = out.evaluations, gen_offset = out.generations;
     ProgressCallback progress;
     if (report)
@@ -211,7 +221,8 @@ std::vector<Candidate> search(GraspObjective& objective, const SearchParams& sp,
         r.generation += gen_offset;
         report(r);
       };
-    OptimizerResult r = make_optimizer(sp.optimizer, ga)->run(objective, part, run_seed(sp.seed, k), progress);
+    OptimizerResult r =
+        make_optimizer(sp.optimizer, ga, sa)->run(objective, part, run_seed(sp.seed, static_cast<int>(k)), progress);
     for (auto& h : r.history) {
       h.evaluations += offset;
       h.generation += gen_offset;

@@ -31,20 +31,24 @@ class GeneticAlgorithm final : public Optimizer {
     for (std::size_t i = 0; i < D; ++i) sigma[i] = p_.mutation_sigma_fraction * (b.upper[i] - b.lower[i]);
     BestList best_list(p_.best_list_size, p_.best_list_min_distance);
 
-    // Initial population: a random number for each gene within its range.
+    // Initial population: a random number for each gene within its range. An evaluation
+    // budget below one population evaluates that many (the search is then a random one) and
+    // fills the population with copies of them.
+    const int first = stop.max_evaluations > 0 ? static_cast<int>(std::min<std::int64_t>(N, stop.max_evaluations)) : N;
     std::vector<double> genes(static_cast<std::size_t>(N) * D);
     for (int k = 0; k < N; ++k) ga::uniform_genes(b, rng, genes.data() + static_cast<std::size_t>(k) * D);
     std::vector<Candidate> pop(static_cast<std::size_t>(N));
-    obj.evaluate(genes.data(), static_cast<std::size_t>(N), pop.data());
-    for (int k = 0; k < N; ++k)
+    obj.evaluate(genes.data(), static_cast<std::size_t>(first), pop.data());
+    for (int k = 0; k < first; ++k)
       pop[static_cast<std::size_t>(k)].genes.assign(genes.begin() + static_cast<std::ptrdiff_t>(k * D),
                                                     genes.begin() + static_cast<std::ptrdiff_t>((k + 1) * D));
-    std::int64_t evaluations = N;
+    for (int k = first; k < N; ++k) pop[static_cast<std::size_t>(k)] = pop[static_cast<std::size_t>(k % first)];
+    std::int64_t evaluations = first;
     auto [e1, e2] = best_two(pop, 0, pop.size());
     Candidate elite1 = pop[e1], elite2 = pop[e2];
     best_list.offer(elite1, obj);
     best_list.offer(elite2, obj);
-    rec.record(pop.data(), pop.size(), evaluations, elite1.fitness);
+    rec.record(pop.data(), static_cast<std::size_t>(first), evaluations, elite1.fitness);
 
     std::vector<double> fitness(static_cast<std::size_t>(N));
     std::vector<double> child(static_cast<std::size_t>(n) * D);
