@@ -66,7 +66,9 @@ class CliBinder {
   }
   void flag(const char* name, bool& x, const std::string& help, bool inverted = false) {
     if (skip_.count(name)) return;
-    cmd_.add_flag((inverted ? "!--" : "--") + std::string(name), x, help);
+    // A count: given (or `true` in --config) is 1, `false` is -1; an inverted switch clears.
+    cmd_.add_flag_function(
+        "--" + std::string(name), [&x, inverted](std::int64_t n) { x = (n > 0) != inverted; }, help);
   }
   template <class T>
   void numbers(const char* name, std::vector<T>& x, const std::string& help, std::size_t count, T, T) {

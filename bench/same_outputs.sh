@@ -5,7 +5,8 @@
 # the bundled samples, three views fused, the real recordings of ../shared/data and the PCL
 # tutorial clouds (scripts/fetch-pcl-data.sh), `segment` on each real input, and a small
 # `evaluate`. Prints one line per case and the count that differ; exit 1 when any differs.
-# Usage: bash bench/same_outputs.sh OLD_GRASPGA NEW_GRASPGA [OUT_DIR]
+# SAME_OUTPUTS_IGNORE: top-level keys left out too (e.g. params, where the echo's form changed).
+# Usage: [SAME_OUTPUTS_IGNORE=params] bash bench/same_outputs.sh OLD_GRASPGA NEW_GRASPGA [OUT_DIR]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 old=$1
@@ -46,12 +47,14 @@ for c in "${cases[@]}"; do
   done
   verdict=$(/usr/bin/python3 - "$tmp/o/old/$name" "$tmp/o/new/$name" <<'PY'
 import json, os, sys
-def clean(x):
+IGNORE = set(filter(None, os.environ.get("SAME_OUTPUTS_IGNORE", "").split(",")))
+def clean(x, top=True):
     if isinstance(x, dict):
-        return {k: clean(v) for k, v in x.items()
-                if k not in ("timings_ms", "fusion_ms", "seconds", "search_ms", "finish_ms") and not k.endswith("_ms")}
+        return {k: clean(v, False) for k, v in x.items()
+                if k not in ("timings_ms", "fusion_ms", "seconds", "search_ms", "finish_ms") and not k.endswith("_ms")
+                and not (top and k in IGNORE)}
     if isinstance(x, list):
-        return [clean(v) for v in x]
+        return [clean(v, False) for v in x]
     return x
 a, b = sys.argv[1], sys.argv[2]
 for f in ("grasps.json", "segments.json"):

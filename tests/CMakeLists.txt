@@ -22,8 +22,8 @@ graspga_test(test_perception perception/test_io.cpp perception/test_camera.cpp p
 target_link_libraries(test_perception PRIVATE TIFF::TIFF JPEG::JPEG OpenEXR::OpenEXR)
 graspga_test(test_reconstruction reconstruction/test_mesh.cpp reconstruction/test_object_model.cpp evaluation/test_scenegen.cpp)
 graspga_test(test_cli apps/test_cli.cpp apps/test_plan.cpp apps/test_score.cpp apps/test_bad_inputs.cpp
-             apps/test_outputs.cpp)
-target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json graspga_planner yaml-cpp)
+             apps/test_outputs.cpp apps/test_params.cpp)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json graspga_pipeline yaml-cpp)
 add_dependencies(test_cli graspga graspga-make-scenes)
 
 graspga_test(test_planner planner/test_hands.cpp planner/test_evaluator.cpp planner/test_optimizers.cpp planner/test_grasp_quality.cpp

@@ -126,7 +126,20 @@ json grasps_json(const PlanRun& run) {
       {"name", hand.name},        {"sidecar", hand.sidecar_path},           {"urdf", hand.urdf_path},
       {"dofs", hand.dof_count()}, {"eigengrasps", hand.eigengrasp_count()}, {"contacts", hand.contacts.size()}};
   j["status"] = to_string(r.status);
-  j["params"] = to_json(run.params);
+  {  // the options in force, as --config reads them back
+    PipelineParams echo;
+    echo.perception = run.perception;
+    echo.perception.input.intrinsics_path = run.perception.intrinsics_given;  // as given: for every view
+    if (run.perception.multi_view()) echo.perception.input.rgb_path.clear();    // each view's own
+    echo.planner = run.params;
+    echo.hand = hand.name;
+    try {  // a bundled hand or one on GRASPGA_HAND_PATH by its name, else its sidecar
+      if (find_hand(hand.name) != hand.sidecar_path) echo.hand = hand.sidecar_path;
+    } catch (const Error&) {
+      echo.hand = hand.sidecar_path;
+    }
+    j["params"] = config_json(echo);
+  }
   j["planner"] = {{"name", r.search.planner},
                   {"threads", r.threads},
                   {"status", to_string(r.search.status)},
@@ -200,6 +213,41 @@ json matrix(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& X) {
 json vec(const Eigen::Vector3f& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 }  // namespace
+
+json config_json(const PipelineParams& params) {
+  json j = json::object();
+  for (const ParamField& f : param_fields(params)) {
+    json* at = f.group.empty() ? &j : &j[f.group];
+    using K = ParamField::Kind;
+    switch (f.kind) {
+      case K::kValue:
+      case K::kLength:
+        (*at)[f.name] = json::parse(f.values.at(0));
+        break;
+      case K::kChoice:
+      case K::kText:
+        if (!f.values.empty()) (*at)[f.name] = f.values[0];
+        break;
+      case K::kTexts:
+        if (!f.values.empty()) (*at)[f.name] = f.values;
+        break;
+      case K::kFlag:
+        if (f.values.at(0) == "true") (*at)[f.name] = true;
+        break;
+      case K::kNumbers:
+        if (!f.values.empty()) {
+          json a = json::array();
+          for (const auto& v : f.values) a.push_back(json::parse(v));
+          (*at)[f.name] = a;
+        }
+        break;
+      case K::kOptional:
+        if (!f.values.empty()) (*at)[f.name] = json::parse(f.values[0]);
+        break;
+    }
+  }
+  return j;
+}
 
 nlohmann::json views_json(const Perceived& perceived) {
   json views = json::array();

@@ -28,12 +28,17 @@ def cli_plan(tmp_path, input, *options):
 
 
 def comparable(d, drop_input=False):
-    """grasps.json less what differs between two runs of the same plan: the timings (and the
-    input's path, for arrays)."""
+    """grasps.json less what differs between two runs of the same plan: the timings (and, for
+    arrays, the input's path and the options that only describe how a file is read: its
+    intrinsics, colour image and depth scale)."""
     d = dict(d)
     d.pop("timings_ms", None)
     if drop_input:
         d["input"] = {k: v for k, v in d["input"].items() if k not in ("path", "intrinsics")}
+        params = dict(d["params"])
+        params["perception"] = {k: v for k, v in params["perception"].items()
+                                if k not in ("intrinsics", "rgb", "depth-scale")}
+        d["params"] = params
     return d
 
 

@@ -44,7 +44,7 @@ def test_integer_depth_with_a_scale_is_the_same_as_metres(tmp_path):
     # The Planner's own depth_scale option is the scale of its arrays (it was taken as 1000).
     tum = graspga.Planner(seed=5, evaluations=3000, threads=1, depth_scale=5000)
     d = tum.plan(np.round(depth * 5000).astype(np.uint16), K=K)
-    assert comparable(d.as_dict()) == comparable(c.as_dict())
+    assert comparable(d.as_dict(), drop_input=True) == comparable(c.as_dict(), drop_input=True)
     scene = graspga.segment(np.round(depth * 5000).astype(np.uint16), K=K, depth_scale=5000)
     assert len(scene.objects) == 1
 

@@ -286,16 +286,18 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   const std::string out = test::temp_dir("plan_paper");
   ASSERT_EQ(graspga("plan " + sample() + " --paper -q --out " + out).code, 0);
   auto j = load(out + "/grasps.json");
-  // Every field where PlannerParams::paper() differs from the defaults, as the echo shows it.
+  // Every field where PlannerParams::paper() differs from the defaults, as the echo shows it
+  // (the CLI's names and units: --config reads it back).
   const auto& e = j["params"];
   EXPECT_EQ(e["search"]["objective"], "q");
-  EXPECT_EQ(e["ranking"]["rank_by"], "q");
+  EXPECT_EQ(e["ranking"]["rank-by"], "q");
   EXPECT_EQ(e["problem"]["space"], "paper");
-  EXPECT_EQ(e["problem"]["clearance_m"].get<double>(), 0.001);
+  EXPECT_EQ(e["problem"]["clearance"].get<double>(), 1.0);  // mm
   EXPECT_EQ(e["search"]["restarts"], 1);
   EXPECT_EQ(e["refinement"]["refine"], 0);                          // the paper's grasps are the search's, unrefined
-  EXPECT_EQ(e["escalation"]["escalate_below"].get<double>(), 0.0);  // nor escalated
-  EXPECT_EQ(e["execution"]["standoff_m"].get<double>(), 0.0);
+  EXPECT_EQ(e["escalation"]["escalate-below"].get<double>(), 0.0);  // nor escalated
+  EXPECT_EQ(e["execution"]["standoff"].get<double>(), 0.0);
+  EXPECT_EQ(e["hand"], "barrett");
   EXPECT_EQ(j["status"], "ranked_by_q");
   // Ranked by Q, and closed where the search left it (no approach).
   const auto& p = j["pregrasps"];
@@ -308,6 +310,13 @@ TEST(Plan, PaperPresetAndOtherObjectives) {
   EXPECT_EQ(j["params"]["search"]["objective"], "opposition");
   EXPECT_EQ(j["params"]["problem"]["space"], "paper");
   EXPECT_EQ(graspga("plan " + sample() + " --objective beauty --out " + out).code, 2);
+  // The echo reads back: the same plan again from its own grasps.json (timings aside).
+  const std::string again = test::temp_dir("plan_paper_again");
+  ASSERT_EQ(graspga("plan " + sample() + " --config " + out + "/grasps.json -q --out " + again).code, 0);
+  auto k = load(again + "/grasps.json");
+  for (auto* x : {&j, &k}) x->erase("timings_ms");
+  EXPECT_EQ(j["params"], k["params"]);
+  EXPECT_EQ(j["pregrasps"], k["pregrasps"]);
 }
 
 TEST(Plan, WarningsArePrintedAndWritten) {

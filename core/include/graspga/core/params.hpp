@@ -133,21 +133,29 @@ struct ParamField {
   std::string help;
   Kind kind = Kind::kValue;
   std::string group;  ///< the innermost group it was visited in ("" at the top)
+  std::string lo, hi;                ///< a number's range, as typed ("" for other kinds)
+  std::vector<std::string> choices;  ///< an enum's names
+  std::size_t count = 0;             ///< a list of numbers: how many (0: any)
 };
 
 /// Every field of a params struct, in visit() order, as text (ParamField).
 class ParamFields {
  public:
   template <class T>
-  void value(const char* name, T& x, const std::string& help, T, T) {
+  void value(const char* name, T& x, const std::string& help, T lo, T hi) {
     add(name, {params_detail::show(x)}, help, ParamField::Kind::kValue);
+    fields.back().lo = params_detail::show(lo);
+    fields.back().hi = params_detail::show(hi);
   }
-  void length(const char* name, double& x_m, const std::string& help, double, double) {
+  void length(const char* name, double& x_m, const std::string& help, double lo_m, double hi_m) {
     add(name, {params_detail::show(1000.0 * x_m)}, help, ParamField::Kind::kLength);
+    fields.back().lo = params_detail::show(1000.0 * lo_m);
+    fields.back().hi = params_detail::show(1000.0 * hi_m);
   }
   template <class E>
   void choice(const char* name, E& x, const std::string& help) {
     add(name, {enum_name(x)}, help, ParamField::Kind::kChoice);
+    for (const auto& [n, v] : enum_names<E>()) fields.back().choices.push_back(n);
   }
   void text(const char* name, std::string& x, const std::string& help) {
     add(name, x.empty() ? std::vector<std::string>{} : std::vector<std::string>{x}, help, ParamField::Kind::kText);
@@ -159,14 +167,19 @@ class ParamFields {
     add(name, {x != inverted ? "true" : "false"}, help, ParamField::Kind::kFlag);
   }
   template <class T>
-  void numbers(const char* name, std::vector<T>& x, const std::string& help, std::size_t, T, T) {
+  void numbers(const char* name, std::vector<T>& x, const std::string& help, std::size_t count, T lo, T hi) {
     std::vector<std::string> v;
     for (const T& e : x) v.push_back(params_detail::show(e));
     add(name, v, help, ParamField::Kind::kNumbers);
+    fields.back().lo = params_detail::show(lo);
+    fields.back().hi = params_detail::show(hi);
+    fields.back().count = count;
   }
-  void optional(const char* name, std::optional<double>& x, const std::string& help, double, double) {
+  void optional(const char* name, std::optional<double>& x, const std::string& help, double lo, double hi) {
     add(name, x ? std::vector<std::string>{params_detail::show(*x)} : std::vector<std::string>{}, help,
         ParamField::Kind::kOptional);
+    fields.back().lo = params_detail::show(lo);
+    fields.back().hi = params_detail::show(hi);
   }
   template <class S>
   void group(const char* name, S& s) {
@@ -186,7 +199,7 @@ class ParamFields {
 
  private:
   void add(const char* name, std::vector<std::string> values, const std::string& help, ParamField::Kind kind) {
-    fields.push_back({name, std::move(values), help, kind, group_});
+    fields.push_back({name, std::move(values), help, kind, group_, {}, {}, {}, 0});
   }
   std::string group_;
 };

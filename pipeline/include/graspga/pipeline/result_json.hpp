@@ -20,6 +20,12 @@ nlohmann::json views_json(const Perceived& perceived);
 nlohmann::json segments_json(const PerceptionParams& params, const Perceived& perceived,
                              const std::vector<ObjectModel>& models);
 
+/// The options in force as a config file gives them (grasps.json's `params`): the CLI's names
+/// and units, perception's fields under `perception`, the planner's by stage; a list, a
+/// switch or a number that is not set is left out. `graspga plan --config grasps.json` reads
+/// it back (read_config()).
+nlohmann::json config_json(const PipelineParams& params);
+
 /// The fields of a params struct as JSON, SI units in the names (standoff_m), nested by
 /// group (the protocol of graspga/core/params.hpp).
 class JsonEcho {

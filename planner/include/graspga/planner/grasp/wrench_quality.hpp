@@ -9,6 +9,8 @@
 #include <limits>
 #include <vector>
 
+#include "graspga/planner/problem/potential_quality.hpp"
+
 namespace graspga {
 
 struct GraspContact {
@@ -18,7 +20,7 @@ struct GraspContact {
 };
 
 struct WrenchQualityParams {
-  double friction = 1.0;  ///< Coulomb coefficient (rubber on most materials: 1.0)
+  double friction = kDefaultFriction;  ///< Coulomb coefficient
   int cone_edges = 8;
 };
 

@@ -53,7 +53,7 @@ struct ProblemParams {
   double clearance_m = 0.003;
   /// Coulomb coefficient between the hand and the object: of the search's potential wrench
   /// space (objective closure) and of the closed grasp's wrench space alike.
-  double friction = 1.0;
+  double friction = kDefaultFriction;
   bool operator==(const ProblemParams& o) const {
     return space == o.space && q_to == o.q_to && clearance_m == o.clearance_m && friction == o.friction;
   }

@@ -31,7 +31,7 @@ struct QualityParams {
   /// the table, a shape's lowest point) closer than this counts as a collision.
   double collision_clearance_m = kGridClearanceM;
   /// Coulomb coefficient of the potential wrench space (Evaluation::potential_epsilon).
-  double potential_friction = 1.0;
+  double potential_friction = kDefaultFriction;
   /// Where Q's nearest points come from: the object's mesh surface (its closest-point field;
   /// the simulator's energy) when the object has one, else its points (cloud-to-hand
   /// distances, the design's original Q).

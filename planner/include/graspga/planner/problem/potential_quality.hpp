@@ -23,6 +23,12 @@
 
 namespace graspga {
 
+/// The Coulomb coefficient between the hand and the object where none is given: the one
+/// default of every friction (the planner's ProblemParams::friction, the search's potential
+/// wrench space, the closed grasp's WrenchQualityParams).
+constexpr double kDefaultFriction = 1.0;
+
+
 /// The 72 unit 6D directions (force, torque) both wrench-space bounds start from: the 12
 /// axes and the 60 diagonals e_a +- e_b, normalised (PotentialWrenchSpace, and
 /// epsilon_upper_bound in grasp_quality.hpp).
@@ -36,7 +42,7 @@ struct PotentialContact {
 
 class PotentialWrenchSpace {
  public:
-  explicit PotentialWrenchSpace(double friction = 1.0);
+  explicit PotentialWrenchSpace(double friction = kDefaultFriction);
   /// The approximate signed L1 epsilon of the contacts (see the file comment); -1 when there
   /// are none. Dimensionless (forces are unit normal forces, torques over R).
   double epsilon(const PotentialContact* contacts, int count) const;
