@@ -94,6 +94,9 @@ T parse_number(const std::string& option, const std::string& text, T lo, T hi) {
     const double d = std::strtod(s, &end);
     if (end == s || *end != '\0') throw fail("expects a number");
     if (!std::isfinite(d)) throw fail("must be a finite number");
+    // In range before the cast: a double beyond a float's range does not convert.
+    if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
+      throw fail("must be in [" + show(lo) + ", " + show(hi) + "]");
     v = static_cast<T>(d);
   } else if constexpr (std::is_unsigned_v<T>) {
     if (text.find('-') != std::string::npos) throw fail("must not be negative");
