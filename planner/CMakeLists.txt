@@ -14,6 +14,7 @@ add_library(graspga_planner
   src/problem/evaluator.cpp
   src/problem/collision_checker.cpp
   src/problem/grasp_problem.cpp
+  src/problem/problem_params.cpp
   src/search/optimizer.cpp
   src/search/ga.cpp
   src/search/baselines.cpp

@@ -21,18 +21,6 @@ const std::vector<std::pair<std::string, ObjectiveKind>>& enum_names<ObjectiveKi
   return names;
 }
 template <>
-const std::vector<std::pair<std::string, SpaceKind>>& enum_names<SpaceKind>() {
-  static const std::vector<std::pair<std::string, SpaceKind>> names{{"paper", SpaceKind::kPaper},
-                                                                    {"auto", SpaceKind::kAuto}};
-  return names;
-}
-template <>
-const std::vector<std::pair<std::string, QTarget>>& enum_names<QTarget>() {
-  static const std::vector<std::pair<std::string, QTarget>> names{{"surface", QTarget::kSurface},
-                                                                  {"points", QTarget::kPoints}};
-  return names;
-}
-template <>
 const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>() {
   static const std::vector<std::pair<std::string, RankBy>> names{{"q", RankBy::kQ}, {"epsilon", RankBy::kEpsilon}};
   return names;

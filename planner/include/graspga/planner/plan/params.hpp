@@ -11,15 +11,12 @@
 #include "graspga/core/error.hpp"
 #include "graspga/core/params.hpp"
 #include "graspga/planner/grasp/wrench_quality.hpp"
+#include "graspga/planner/problem/problem_params.hpp"
 #include "graspga/planner/search/grasp_objective.hpp"
 #include "graspga/planner/search/optimizer.hpp"
 
 namespace graspga {
 
-enum class SpaceKind {
-  kPaper,  ///< SearchSpace::paper (Table I ranges)
-  kAuto,   ///< SearchSpace::scaled_to_object
-};
 enum class RankBy {
   kQ,        ///< the paper's pregrasp quality
   kEpsilon,  ///< the executed grasp's epsilon on the model (then Q)
@@ -30,34 +27,7 @@ const std::vector<std::pair<std::string, OptimizerKind>>& enum_names<OptimizerKi
 template <>
 const std::vector<std::pair<std::string, ObjectiveKind>>& enum_names<ObjectiveKind>();
 template <>
-const std::vector<std::pair<std::string, SpaceKind>>& enum_names<SpaceKind>();
-template <>
 const std::vector<std::pair<std::string, RankBy>>& enum_names<RankBy>();
-enum class QTarget;
-template <>
-const std::vector<std::pair<std::string, QTarget>>& enum_names<QTarget>();
-
-/// The planning problem built from an object model and a hand (GraspProblem).
-/// What Q's nearest points are taken from.
-enum class QTarget {
-  kSurface,  ///< the object's mesh surface (the simulator's energy); its points when it has no mesh
-  kPoints,   ///< the object's points (cloud-to-hand distances)
-};
-
-struct ProblemParams {
-  SpaceKind space = SpaceKind::kAuto;
-  QTarget q_to = QTarget::kSurface;
-  /// Distance the hand keeps from the object model and the table while searching and
-  /// closing. It absorbs the distance grid's error (about 1 mm, kGridClearanceM) and some of
-  /// the model's.
-  double clearance_m = 0.003;
-  /// Coulomb coefficient between the hand and the object: of the search's potential wrench
-  /// space (objective closure) and of the closed grasp's wrench space alike.
-  double friction = kDefaultFriction;
-  bool operator==(const ProblemParams& o) const {
-    return space == o.space && q_to == o.q_to && clearance_m == o.clearance_m && friction == o.friction;
-  }
-};
 
 /// The search: which optimiser minimises what, with what budget.
 struct SearchParams {
@@ -166,22 +136,6 @@ struct PlannerParams {
 };
 
 // ---- the fields, with their names (the CLI's long option names) and meaning ----
-
-template <class V>
-void visit(V& v, ProblemParams& p) {
-  v.choice("space", p.space, "search space: paper (Table I ranges, mm) or auto (scaled to the object)");
-  v.choice("q-to", p.q_to,
-           "Q's nearest points: surface (the object's mesh, as the simulator measures) or points (the object's "
-           "cloud)");
-  v.length("clearance", p.clearance_m,
-           "distance the hand keeps from the object model and the table while searching "
-           "and closing, mm (absorbs the distance grid's error)",
-           0.0, 0.05);
-  v.value("friction", p.friction,
-          "friction coefficient between hand and object: of the search's potential wrench "
-          "space and of the closed grasp's",
-          0.0, 10.0);
-}
 
 template <class V>
 void visit(V& v, SearchParams& p) {

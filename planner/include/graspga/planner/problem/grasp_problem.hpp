@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "graspga/planner/hand/hand_model.hpp"
-#include "graspga/planner/plan/params.hpp"
+#include "graspga/planner/problem/problem_params.hpp"
 #include "graspga/planner/problem/collision_checker.hpp"
 #include "graspga/planner/problem/evaluator.hpp"
 #include "graspga/planner/problem/object_geometry.hpp"
