@@ -2,7 +2,7 @@
 // The library's params structs bound to the command line by their visit() functions (the
 // protocol of graspga/core/params.hpp): one binding per struct, so that a default, a range, a
 // unit and a help text each live in one place. --config goes through the command-line
-// options (yaml_config.hpp), the --paper preset through the protocol (apply_cli_preset).
+// options (yaml_config.hpp), the --paper preset through the protocol (apply_preset()).
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <set>
@@ -12,12 +12,6 @@
 #include "graspga/core/params.hpp"
 
 namespace graspga::app {
-
-/// A number as the CLI shows it (default stream formatting: 3, 0.05, 100000).
-template <class T>
-std::string show(const T& x) {
-  return params_detail::show(x);
-}
 
 /// Adds one option per field: --NAME, lengths in millimetres, enums by name, each checked
 /// against its range.
@@ -40,7 +34,7 @@ class CliBinder {
     if (skip_.count(name)) return;
     cmd_.add_option_function<double>(
             std::string("--") + name, [&x_m](const double& mm) { x_m = 0.001 * mm; }, help)
-        ->default_str(show(1000.0 * x_m))
+        ->default_str(params_detail::show(1000.0 * x_m))
         ->check(CLI::Range(1000.0 * lo_m, 1000.0 * hi_m));
   }
   template <class E>

@@ -26,20 +26,6 @@ void apply_config_file(CLI::App& cmd, const std::string& path) {
   }
 }
 
-namespace {
-
-/// A YAML double-quoted scalar.
-std::string yaml_quoted(const std::string& v) {
-  std::string q = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
-
-}  // namespace
-
 std::string describe_options(const CLI::App& cmd, const std::set<std::string>& skip) {
   std::ostringstream out;
   for (const CLI::Option* opt : cmd.get_options()) {

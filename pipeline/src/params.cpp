@@ -174,8 +174,6 @@ std::set<std::string> resolve_params(PipelineParams& params, const Entries& give
   return named;
 }
 
-namespace {
-
 std::string yaml_quoted(const std::string& v) {
   std::string q = "\"";
   for (char c : v) {
@@ -184,8 +182,6 @@ std::string yaml_quoted(const std::string& v) {
   }
   return q + "\"";
 }
-
-}  // namespace
 
 std::string describe_params(const PipelineParams& params, const std::set<std::string>& given) {
   std::ostringstream out;
@@ -250,9 +246,8 @@ PipelineParams params_from_args(const std::vector<std::string>& args, std::set<s
 }
 
 PerceptionParams perception_from_args(const std::vector<std::string>& args) {
-  PipelineParams p;
   std::set<std::string> named;
-  p = params_from_args(args, &named);
+  const PipelineParams p = params_from_args(args, &named);
   const std::set<std::string> perception = param_names(p.perception);
   for (const auto& name : named)
     if (!perception.count(name))

@@ -20,14 +20,12 @@
 ///   v.group(name, substruct)                  a nested struct (visit(v, substruct))
 ///
 /// Names are the long option names (`max-q`); typed values are in the option's unit.
-/// ParamText, ParamSetter and ParamFields below are the bindings that need no library.
+/// ParamFields, ParamSetter and ParamRangeCheck below are the bindings that need no library.
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <functional>
 #include <limits>
-#include <map>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -193,12 +191,6 @@ class ParamFields {
   }
 
   std::vector<ParamField> fields;
-  /// The field named `name`, or nullptr.
-  const ParamField* find(const std::string& name) const {
-    for (const auto& f : fields)
-      if (f.name == name) return &f;
-    return nullptr;
-  }
 
  private:
   void add(const char* name, std::vector<std::string> values, const std::string& help, ParamField::Kind kind) {
@@ -218,7 +210,7 @@ std::vector<ParamField> param_fields(const P& params) {
 
 /// Sets one field, by its option name, from its typed values (each range-checked as the
 /// command line checks it; a list's items one value each, or one comma-separated value).
-/// `apply()` returns false when no field has that name.
+/// `found()` is false after a walk where no field has that name.
 class ParamSetter {
  public:
   ParamSetter(std::string name, std::vector<std::string> values) : name_(std::move(name)), values_(std::move(values)) {}

@@ -12,45 +12,35 @@ namespace graspga {
 constexpr int kExitInternal = 1;  ///< a bug: an exception that is not a graspga::Error
 constexpr int kExitUsage = 2;     ///< a bad option or value (also a command-line parse error)
 
-/// One row a code: the kind (none for 0 and 1), the code, what it means.
-struct ExitCodeRow {
-  const ErrorKind* kind;
+/// One row a code: what it means and, for codes 2 to 8, the error kind it stands for.
+struct ExitCode {
   int code;
   const char* meaning;
+  bool has_kind;
+  ErrorKind kind;
 };
-
-inline const ExitCodeRow* exit_code_table(std::size_t* rows) {
-  static const ErrorKind kinds[] = {ErrorKind::kUsage,    ErrorKind::kBadInput, ErrorKind::kEmptyCloud,
-                                    ErrorKind::kNoPlane,  ErrorKind::kNoObject, ErrorKind::kOutput,
-                                    ErrorKind::kNoPregrasp};
-  static const ExitCodeRow table[] = {{nullptr, 0, "ok"},
-                                      {nullptr, kExitInternal, "internal error"},
-                                      {&kinds[0], kExitUsage, "bad usage"},
-                                      {&kinds[1], 3, "bad input file"},
-                                      {&kinds[2], 4, "empty cloud after filtering"},
-                                      {&kinds[3], 5, "no table plane"},
-                                      {&kinds[4], 6, "no object on the table"},
-                                      {&kinds[5], 7, "cannot write output"},
-                                      {&kinds[6], 8, "no collision-free pregrasp"}};
-  *rows = sizeof(table) / sizeof(table[0]);
-  return table;
-}
+inline constexpr ExitCode kExitCodes[] = {{0, "ok", false, ErrorKind::kUsage},
+                                          {kExitInternal, "internal error", false, ErrorKind::kUsage},
+                                          {kExitUsage, "bad usage", true, ErrorKind::kUsage},
+                                          {3, "bad input file", true, ErrorKind::kBadInput},
+                                          {4, "empty cloud after filtering", true, ErrorKind::kEmptyCloud},
+                                          {5, "no table plane", true, ErrorKind::kNoPlane},
+                                          {6, "no object on the table", true, ErrorKind::kNoObject},
+                                          {7, "cannot write output", true, ErrorKind::kOutput},
+                                          {8, "no collision-free pregrasp", true, ErrorKind::kNoPregrasp}};
 
 /// The exit code of an error kind.
 inline int exit_code(ErrorKind kind) {
-  std::size_t n = 0;
-  const ExitCodeRow* t = exit_code_table(&n);
-  for (std::size_t i = 0; i < n; ++i)
-    if (t[i].kind && *t[i].kind == kind) return t[i].code;
+  for (const ExitCode& e : kExitCodes)
+    if (e.has_kind && e.kind == kind) return e.code;
   return kExitInternal;
 }
 
 /// "Exit codes: 0 ok, 1 internal error, 2 bad usage, ...": for --help.
 inline std::string exit_codes_help() {
-  std::size_t n = 0;
-  const ExitCodeRow* t = exit_code_table(&n);
   std::string s = "Exit codes:";
-  for (std::size_t i = 0; i < n; ++i) s += std::string(i ? ", " : " ") + std::to_string(t[i].code) + " " + t[i].meaning;
+  for (const ExitCode& e : kExitCodes)
+    s += std::string(e.code ? ", " : " ") + std::to_string(e.code) + " " + e.meaning;
   return s + ".";
 }
 

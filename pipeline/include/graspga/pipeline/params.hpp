@@ -185,6 +185,9 @@ PipelineParams params_from_args(const std::vector<std::string>& args, std::set<s
 /// The same for `segment`'s options: perception's only. @throws Error(kUsage).
 PerceptionParams perception_from_args(const std::vector<std::string>& args);
 
+/// A YAML double-quoted scalar (as --print-config writes values).
+std::string yaml_quoted(const std::string& v);
+
 /// `plan --print-config`'s lines for `params`: `name: "value"  # help` (with " (default)"
 /// for a field not in `given`), a field that is not set as a comment.
 std::string describe_params(const PipelineParams& params, const std::set<std::string>& given);
