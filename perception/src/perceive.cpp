@@ -84,6 +84,21 @@ Perceived perceive_impl(LoadedInput input, const SegmentationParams& params, con
     p.target = -1;
     p.target_error = e.what();
   }
+  if (p.target >= 0 && p.scene.has_table) {
+    // Above the table's own scatter (twice the plane's inlier distance), below the height band's top.
+    p.unaccounted_near_target = unaccounted_points_near(
+        p.scene, p.input.cloud, p.target, Perceived::kTargetReachM,
+        static_cast<float>(2 * params.plane.distance_threshold_m), static_cast<float>(params.cluster.max_height_m));
+    const std::size_t own = p.scene.objects[static_cast<std::size_t>(p.target)].input_point_count;
+    if (p.unaccounted_near_target >= Perceived::kUnaccountedMin &&
+        static_cast<double>(p.unaccounted_near_target) >= Perceived::kUnaccountedShare * static_cast<double>(own))
+      p.warnings.push_back(
+          std::to_string(p.unaccounted_near_target) + " input points within " +
+          std::to_string(static_cast<int>(std::lround(1000 * Perceived::kTargetReachM))) + " mm of target " +
+          std::to_string(p.target) + " (which has " + std::to_string(own) +
+          ") stand on the table in no object: a neighbour the segmentation did not find, or a support the table "
+          "plane missed; the planner neither sees nor avoids it, so check the grasp's clearance there");
+  }
   p.segment_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   return p;
 }

@@ -1003,4 +1003,22 @@ int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& 
   return 0;
 }
 
+std::size_t unaccounted_points_near(const Scene& scene, const Cloud& input, int id, float margin_m,
+                                    float min_height_m, float max_height_m) {
+  if (!scene.has_table || id < 0 || static_cast<std::size_t>(id) >= scene.objects.size() ||
+      scene.labels.size() != input.size())
+    return 0;
+  const ObjectSegment& o = scene.objects[static_cast<std::size_t>(id)];
+  const Eigen::Vector3f lo = o.bbox_min_C.array() - margin_m, hi = o.bbox_max_C.array() + margin_m;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    if (scene.labels[i] != 0) continue;
+    const Eigen::Vector3f& p = input.points[i];
+    if (!is_finite(p) || (p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+    const float h = scene.plane.signed_distance(p);
+    count += h >= min_height_m && h <= max_height_m;
+  }
+  return count;
+}
+
 }  // namespace graspga

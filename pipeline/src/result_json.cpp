@@ -174,7 +174,8 @@ json grasps_json(const PlanRun& run) {
                        {"up_given", run.perception.seg.plane.up_hint_C.has_value()},
                        {"objects", run.perceived.scene.objects.size()},
                        {"target_status", target.status()},
-                       {"target_cut_by", target.cut_by}};
+                       {"target_cut_by", target.cut_by},
+                       {"unaccounted_near_target", run.perceived.unaccounted_near_target}};
   j["pregrasps"] = json::array();
   for (std::size_t rank = 0; rank < r.grasps.size(); ++rank)
     j["pregrasps"].push_back(grasp_json(hand, run.model, r.grasps[rank], rank, run.params.problem.friction,
@@ -314,6 +315,7 @@ json segments_json(const PerceptionParams& po, const Perceived& perceived, const
       {"candidates", candidates}};
   j["filtered_points"] = scene.filtered_point_count;
   j["target"] = target >= 0 ? json(target) : json(nullptr);
+  if (target >= 0) j["unaccounted_near_target"] = perceived.unaccounted_near_target;
   if (!perceived.target_error.empty()) j["target_error"] = perceived.target_error;
   j["objects"] = json::array();
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {

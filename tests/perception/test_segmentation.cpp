@@ -6,6 +6,7 @@
 #include "graspga/core/error.hpp"
 #include "graspga/core/random.hpp"
 #include "graspga/perception/io.hpp"
+#include "graspga/perception/perceive.hpp"
 #include "graspga/perception/segmentation.hpp"
 #include "test_support.hpp"
 
@@ -269,6 +270,41 @@ TEST(Segmentation, RealGrabberFrameFindsObjectsOnTheFloor) {
   const Scene s = segment_scene(c, p);
   EXPECT_GE(s.objects.size(), 1u);
   EXPECT_GT(s.plane.inlier_count, 1000u);
+}
+
+}  // namespace
+}  // namespace graspga
+
+namespace graspga {
+namespace {
+
+// Real cluttered tables (Object Segmentation Database): where much of the table was left in
+// no object around the target, perception says so; where every object was found, it does not.
+TEST(Segmentation, PointsLeftInNoObjectAroundTheTargetAreReported) {
+  const std::string complex_table = test::shared_data() + "/mosd/test55.pcd";
+  const std::string boxes = test::shared_data() + "/mosd/learn1.pcd";
+  GRASPGA_REQUIRE_FILE(complex_table);
+  GRASPGA_REQUIRE_FILE(boxes);
+  auto doubts = [](const Perceived& p) {
+    int n = 0;
+    for (const auto& w : p.warnings) n += w.find("stand on the table in no object") != std::string::npos;
+    return n;
+  };
+  InputSpec spec;
+  spec.path = complex_table;
+  const Perceived cluttered = perceive(spec, {}, {});
+  ASSERT_GE(cluttered.target, 0);
+  const std::size_t own = cluttered.scene.objects[static_cast<std::size_t>(cluttered.target)].input_point_count;
+  EXPECT_GE(static_cast<double>(cluttered.unaccounted_near_target), Perceived::kUnaccountedShare * own);
+  EXPECT_EQ(doubts(cluttered), 1);
+  spec.path = boxes;
+  const Perceived clear = perceive(spec, {}, {});
+  EXPECT_LT(clear.unaccounted_near_target, Perceived::kUnaccountedMin);
+  EXPECT_EQ(doubts(clear), 0);
+  // Without a table, nothing stands on one.
+  Scene alone = cluttered.scene;
+  alone.has_table = false;
+  EXPECT_EQ(unaccounted_points_near(alone, cluttered.input.cloud, cluttered.target, 0.1f, 0.016f, 0.5f), 0u);
 }
 
 }  // namespace

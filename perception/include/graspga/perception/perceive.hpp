@@ -27,6 +27,13 @@ struct Perceived {
   FreeSpace free_space;
   /// The scene's doubts and the target's, one line each.
   std::vector<std::string> warnings;
+  /// Input points within kTargetReachM of the target that stand on the table in no object
+  /// (unaccounted_points_near()): the planner neither sees nor avoids them. A warning when
+  /// they are many (kUnaccountedShare of the target's own points, at least kUnaccountedMin).
+  std::size_t unaccounted_near_target = 0;
+  static constexpr float kTargetReachM = 0.1f;  ///< about a finger's length around the object
+  static constexpr double kUnaccountedShare = 0.25;
+  static constexpr std::size_t kUnaccountedMin = 200;
   /// Several views (perceive_views()): what the fusion did with each, and the output frame F
   /// (the first view's camera frame) in the poses' world. Empty for one input.
   std::vector<ViewReport> views;

@@ -190,4 +190,12 @@ Scene segment_scene(const Cloud& input, const SegmentationParams& params);
 int choose_target(const Scene& scene, const Cloud& input, const TargetSelector& selector,
                   std::vector<std::string>* warnings = nullptr);
 
+/// The input points that stand on the table around object `id` and belong to no object:
+/// within `margin_m` of its box, from `min_height_m` to `max_height_m` above the plane,
+/// labelled neither table nor object (Scene::labels). What the segmentation left
+/// unaccounted for where a hand closing on that object reaches: a neighbour it did not
+/// find, or a support the table plane missed. 0 without a table.
+std::size_t unaccounted_points_near(const Scene& scene, const Cloud& input, int id, float margin_m,
+                                    float min_height_m, float max_height_m);
+
 }  // namespace graspga
